@@ -1,0 +1,235 @@
+//! The DDA pulse program: what the compiler produces and the executor feeds to a card.
+//!
+//! A program is plain data (serde). Its pulses are run-length encoded as the
+//! card's own driver buffers them: a triple of signed pulse numbers (one per
+//! card axis) and how many consecutive DDA cycles repeat it. Alongside it keeps
+//! one record per move and the planned joint trajectory at every DDA instant,
+//! so that plots and the simulator can compare plan and execution.
+
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+
+/// Number of axes of the card (the PCL-832 has three).
+pub const AXES: usize = 3;
+
+/// Signed pulse numbers for one DDA cycle, indexed by card axis − 1.
+pub type PulseTriple = [i32; AXES];
+
+/// The card and axis settings the program was computed for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    /// Card model, e.g. `pcl832`.
+    pub card: String,
+    /// The card's DDA time base, seconds (PCL-832: 0.511875 ms).
+    pub tick_s: f64,
+    /// The DDA period the script asked for, seconds.
+    pub requested_period_s: f64,
+    /// The period the card really runs: a whole number of ticks, seconds.
+    pub period_s: f64,
+    /// The DDA time word written to the card: `period_s = divisor × tick_s`.
+    pub divisor: u32,
+    /// Largest pulse magnitude the card accepts in one cycle (PCL-832: 4095).
+    pub max_pulses_per_cycle: u32,
+    /// The axes in use, in card-axis order.
+    pub axes: Vec<AxisHeader>,
+    /// Hash of the source the program was compiled from, if any.
+    pub source_hash: Option<String>,
+}
+
+/// One card axis and the joint it drives.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AxisHeader {
+    /// Card axis, 1-based.
+    pub axis: u8,
+    /// Robot joint driven by it, 1-based.
+    pub joint: u8,
+    /// Gear ratio z between motor and joint.
+    pub gear: f64,
+    /// Encoder pulses per motor revolution R.
+    pub encoder: u32,
+    /// +1, or −1 when the axis counts against the joint (`invert`).
+    pub sign: i8,
+    /// Position-loop gain Kp written to the card, 0–63.
+    pub gain: u8,
+}
+
+impl AxisHeader {
+    /// Encoder pulses per radian of joint motion, with the axis sign: z·R/2π (eq. 29).
+    pub fn pulses_per_rad(&self) -> f64 {
+        f64::from(self.sign) * self.gear * f64::from(self.encoder) / std::f64::consts::TAU
+    }
+}
+
+/// `repeat` consecutive DDA cycles with the same pulses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PulseRun {
+    pub pulses: PulseTriple,
+    pub repeat: u32,
+}
+
+/// Which velocity profile a move used.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProfileKind {
+    Cruise,
+    TimeOptimal,
+    ConstantEnergy,
+    Speed,
+    Goto,
+    Wait,
+}
+
+impl ProfileKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ProfileKind::Cruise => "cruise",
+            ProfileKind::TimeOptimal => "time_optimal",
+            ProfileKind::ConstantEnergy => "constant_energy",
+            ProfileKind::Speed => "speed",
+            ProfileKind::Goto => "goto",
+            ProfileKind::Wait => "wait",
+        }
+    }
+}
+
+/// A change of dominant joint along a move (the joint that runs at its limit).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DominanceSwitch {
+    /// Arc length where the switch happens, metres.
+    pub lambda: f64,
+    /// Joint dominant before, 1-based.
+    pub from_joint: u8,
+    /// Joint dominant after, 1-based.
+    pub to_joint: u8,
+}
+
+/// What one move contributed to the program.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MoveRecord {
+    pub profile: ProfileKind,
+    /// First DDA cycle of the move (0-based, counted over the whole program).
+    pub start_cycle: u64,
+    /// DDA cycles the move takes.
+    pub cycles: u64,
+    /// Duration of the planned profile before rounding up to whole cycles, seconds.
+    pub planned_duration_s: f64,
+    /// Duration on the card: `cycles × period`, seconds.
+    pub duration_s: f64,
+    /// Sum of the move's pulses per card axis.
+    pub net_pulses: [i64; AXES],
+    /// Largest |pulses| in one cycle per card axis.
+    pub peak_pulses_per_cycle: [u32; AXES],
+    /// Largest |joint velocity| of the planned profile, joints 1–3, rad/s.
+    pub peak_joint_velocity: [f64; 3],
+    /// Largest |joint acceleration| of the planned profile, joints 1–3, rad/s².
+    pub peak_joint_acceleration: [f64; 3],
+    /// Where the dominant joint changes (path moves only).
+    pub dominance_switches: Vec<DominanceSwitch>,
+}
+
+/// The planned state at one DDA instant.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TrajectorySample {
+    /// Time from the start of the program, seconds.
+    pub t: f64,
+    /// Joint angles θ1–θ3, radians (the paper's frames).
+    pub q: [f64; 3],
+    /// Arc length along the current path, metres (`None` outside path moves).
+    pub lambda: Option<f64>,
+}
+
+/// A whole compiled program.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PulseProgram {
+    pub header: Header,
+    pub runs: Vec<PulseRun>,
+    pub moves: Vec<MoveRecord>,
+    /// Planned state at cycle 0 and at the end of every cycle.
+    pub trajectory: Vec<TrajectorySample>,
+}
+
+impl PulseProgram {
+    pub fn new(header: Header, start: TrajectorySample) -> Self {
+        PulseProgram {
+            header,
+            runs: Vec::new(),
+            moves: Vec::new(),
+            trajectory: vec![start],
+        }
+    }
+
+    /// Appends one cycle's pulses, extending the last run when it repeats.
+    pub fn push_cycle(&mut self, pulses: PulseTriple) {
+        match self.runs.last_mut() {
+            Some(run) if run.pulses == pulses && run.repeat < u32::MAX => run.repeat += 1,
+            _ => self.runs.push(PulseRun { pulses, repeat: 1 }),
+        }
+    }
+
+    /// Total number of DDA cycles.
+    pub fn cycles(&self) -> u64 {
+        self.runs.iter().map(|r| u64::from(r.repeat)).sum()
+    }
+
+    /// Total duration on the card, seconds.
+    pub fn duration_s(&self) -> f64 {
+        self.cycles() as f64 * self.header.period_s
+    }
+
+    /// Pulses cycle by cycle (the run-length encoding expanded lazily).
+    pub fn pulses(&self) -> impl Iterator<Item = PulseTriple> + '_ {
+        self.runs
+            .iter()
+            .flat_map(|r| std::iter::repeat_n(r.pulses, r.repeat as usize))
+    }
+
+    /// Sum of all pulses per card axis.
+    pub fn net_pulses(&self) -> [i64; AXES] {
+        let mut net = [0i64; AXES];
+        for run in &self.runs {
+            for (n, p) in net.iter_mut().zip(run.pulses) {
+                *n += i64::from(p) * i64::from(run.repeat);
+            }
+        }
+        net
+    }
+
+    /// Largest |pulses| in one cycle per card axis.
+    pub fn peak_pulses_per_cycle(&self) -> [u32; AXES] {
+        let mut peak = [0u32; AXES];
+        for run in &self.runs {
+            for (m, p) in peak.iter_mut().zip(run.pulses) {
+                *m = (*m).max(p.unsigned_abs());
+            }
+        }
+        peak
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a pulse program always serialises")
+    }
+
+    pub fn from_json(text: &str) -> Result<Self, serde_json::Error> {
+        serde_json::from_str(text)
+    }
+
+    /// One row per DDA cycle: cycle, end time, pulses per axis, planned θ1–θ3 at the end of the cycle.
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from("cycle,t_s,pulses_1,pulses_2,pulses_3,theta1_rad,theta2_rad,theta3_rad\n");
+        for (j, (p, s)) in self.pulses().zip(self.trajectory.iter().skip(1)).enumerate() {
+            let _ = writeln!(
+                out,
+                "{},{:.6},{},{},{},{:.9},{:.9},{:.9}",
+                j + 1,
+                s.t,
+                p[0],
+                p[1],
+                p[2],
+                s.q[0],
+                s.q[1],
+                s.q[2]
+            );
+        }
+        out
+    }
+}

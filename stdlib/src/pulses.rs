@@ -1,0 +1,7 @@
+//! (being written: placeholder so the crate compiles while this module is built)
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PulseError {
+    #[error("placeholder")]
+    Placeholder,
+}
