@@ -1,0 +1,6 @@
+//! pmo's runtime: executing pulse programs on a card or on the simulator.
+
+pub mod card;
+pub mod driver;
+pub mod exec;
+pub mod sim;
