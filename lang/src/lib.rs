@@ -1,1 +1,14 @@
-//! The .pmo syntax (being written).
+//! The .pmo syntax: lexer, motion-statement parser, translation into Rhai
+//! with a source map, diagnostics as plain data, highlighting.
+
+pub mod codes;
+pub mod diagnostic;
+pub mod lexer;
+pub mod span;
+pub mod token;
+pub mod units;
+
+pub use diagnostic::{Diagnostic, Label, Severity, line_col};
+pub use span::Span;
+pub mod parser;
+pub mod suggest;

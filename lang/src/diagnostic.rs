@@ -1,0 +1,124 @@
+//! Diagnostics as plain data (Pomsky-style): no rendering here, see
+//! [`crate::render`]. Wording comes from the one table in [`crate::codes`].
+
+use crate::codes::ErrorCode;
+use crate::span::Span;
+use serde::Serialize;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    Error,
+    Warning,
+}
+
+/// A secondary span with its own message.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct Label {
+    pub span: Span,
+    pub message: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct Diagnostic {
+    pub code: &'static str,
+    pub severity: Severity,
+    pub message: String,
+    /// The primary span, in the user's source.
+    pub span: Span,
+    pub labels: Vec<Label>,
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    /// A diagnostic for `code` at `span`; `args` fill both the message and
+    /// the help template. An empty help is dropped.
+    pub fn new(code: &ErrorCode, span: Span, args: &[&str]) -> Self {
+        Diagnostic {
+            code: code.code,
+            severity: code.severity,
+            message: code.message(args),
+            span,
+            labels: Vec::new(),
+            help: code.help(args).filter(|h| !h.is_empty()),
+        }
+    }
+
+    pub fn with_label(mut self, span: Span, message: impl Into<String>) -> Self {
+        self.labels.push(Label {
+            span,
+            message: message.into(),
+        });
+        self
+    }
+
+    pub fn with_help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+}
+
+/// 1-based line and 1-based char column of byte offset `byte` in `source`
+/// (clamped to the text, and to the char boundary at or before it).
+pub fn line_col(source: &str, byte: usize) -> (usize, usize) {
+    let mut byte = byte.min(source.len());
+    while !source.is_char_boundary(byte) {
+        byte -= 1;
+    }
+    let before = &source[..byte];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let col = source[line_start..byte].chars().count() + 1;
+    (line, col)
+}
+
+/// The JSON form for `--json`: the diagnostic plus line:column of its span.
+#[derive(Debug, Clone, Serialize)]
+pub struct LocatedDiagnostic<'a> {
+    #[serde(flatten)]
+    pub diagnostic: &'a Diagnostic,
+    pub file: &'a str,
+    pub line: usize,
+    pub column: usize,
+    pub end_line: usize,
+    pub end_column: usize,
+}
+
+/// `diagnostics` as a JSON array for editors and CI.
+pub fn to_json(diagnostics: &[Diagnostic], file: &str, source: &str) -> String {
+    let located: Vec<LocatedDiagnostic> = diagnostics
+        .iter()
+        .map(|d| {
+            let (line, column) = line_col(source, d.span.start);
+            let (end_line, end_column) = line_col(source, d.span.end);
+            LocatedDiagnostic {
+                diagnostic: d,
+                file,
+                line,
+                column,
+                end_line,
+                end_column,
+            }
+        })
+        .collect();
+    serde_json::to_string_pretty(&located).unwrap_or_else(|_| "[]".to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_col_counts_chars() {
+        let s = "ab\nµx y";
+        assert_eq!(line_col(s, 0), (1, 1));
+        assert_eq!(line_col(s, 3), (2, 1));
+        assert_eq!(line_col(s, 5), (2, 2)); // after the two-byte µ
+        assert_eq!(line_col(s, 4), (2, 1)); // inside µ: clamped back
+        assert_eq!(line_col(s, 100), (2, 5));
+    }
+}

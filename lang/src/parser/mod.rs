@@ -1,0 +1,231 @@
+//! The parser: finds motion statements where a statement starts and keeps
+//! everything else as plain Rhai token runs, with quantities, points and
+//! nested blocks picked out so translation can rewrite them.
+//!
+//! Statement starts are: the start of the file, after `;`, after `{` and
+//! after `}`. A word there is a motion keyword only when the tokens after it
+//! have the shape its statement needs (`line to`, `path NAME {`, …), so
+//! `let line = 3; line = line + 1;` is plain Rhai.
+//!
+//! Errors never stop the parse: a bad motion statement is diagnosed and
+//! skipped to its `;` (or the `}` that closes its block).
+
+pub mod ast;
+mod code;
+mod motion;
+pub mod settings;
+mod settings_block;
+
+use crate::codes;
+use crate::diagnostic::Diagnostic;
+use crate::lexer::lex;
+use crate::span::Span;
+use crate::token::{Tok, TokKind};
+pub use ast::*;
+
+/// Parses a whole script. The diagnostics include the lexer's.
+pub fn parse(source: &str) -> (Ast, Vec<Diagnostic>) {
+    let lexed = lex(source);
+    let tokens: Vec<Tok> = lexed
+        .tokens
+        .into_iter()
+        .filter(|t| !t.is_trivia())
+        .collect();
+    let mut p = Parser {
+        source,
+        tokens,
+        pos: 0,
+        diags: lexed.diagnostics,
+    };
+    let items = p.items(Ctx::TOP);
+    let ast = Ast {
+        items,
+        span: Span::new(0, source.len()),
+    };
+    let mut diags = p.diags;
+    diags.sort_by_key(|d| (d.span.start, d.span.end));
+    (ast, diags)
+}
+
+/// Where the parser is: inside a `path` body, `from`/`line`/`arc` build it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Ctx {
+    pub in_path: bool,
+    pub top: bool,
+}
+
+impl Ctx {
+    pub const TOP: Ctx = Ctx {
+        in_path: false,
+        top: true,
+    };
+}
+
+pub(crate) struct Parser<'s> {
+    pub source: &'s str,
+    pub tokens: Vec<Tok>,
+    pub pos: usize,
+    pub diags: Vec<Diagnostic>,
+}
+
+impl<'s> Parser<'s> {
+    pub fn peek(&self) -> Option<Tok> {
+        self.tokens.get(self.pos).copied()
+    }
+
+    pub fn peek_at(&self, n: usize) -> Option<Tok> {
+        self.tokens.get(self.pos + n).copied()
+    }
+
+    pub fn at(&self, kind: TokKind) -> bool {
+        self.peek().is_some_and(|t| t.kind == kind)
+    }
+
+    pub fn text(&self, t: Tok) -> &'s str {
+        t.span.text(self.source)
+    }
+
+    /// Is the current token the identifier `word`?
+    pub fn at_word(&self, word: &str) -> bool {
+        self.peek()
+            .is_some_and(|t| t.kind == TokKind::Ident && self.text(t) == word)
+    }
+
+    /// Is the current token one of these identifiers?
+    pub fn at_any_word(&self, words: &[&str]) -> bool {
+        self.peek()
+            .is_some_and(|t| t.kind == TokKind::Ident && words.contains(&self.text(t)))
+    }
+
+    pub fn bump(&mut self) -> Tok {
+        let t = self.tokens[self.pos];
+        self.pos += 1;
+        t
+    }
+
+    pub fn eat(&mut self, kind: TokKind) -> Option<Tok> {
+        if self.at(kind) {
+            Some(self.bump())
+        } else {
+            None
+        }
+    }
+
+    /// End of the input, for "expected X here" at the end.
+    pub fn eof_span(&self) -> Span {
+        Span::at(self.source.len())
+    }
+
+    /// The current token's span, or the end of the file.
+    pub fn here(&self) -> Span {
+        self.peek().map_or(self.eof_span(), |t| t.span)
+    }
+
+    /// End of the previous token.
+    pub fn prev_end(&self) -> usize {
+        self.pos
+            .checked_sub(1)
+            .map_or(0, |i| self.tokens[i].span.end)
+    }
+
+    /// "`;`", "the end of the file": what was found instead.
+    pub fn found(&self) -> String {
+        match self.peek() {
+            None => "the end of the file".to_string(),
+            Some(t) => {
+                let text = self.text(t);
+                let short: String = text.chars().take(24).collect();
+                if short.len() < text.len() {
+                    format!("`{short}…`")
+                } else {
+                    format!("`{short}`")
+                }
+            }
+        }
+    }
+
+    pub fn error(&mut self, d: Diagnostic) {
+        self.diags.push(d);
+    }
+
+    /// Skips to the end of the current statement: past a depth-0 `;`, or up
+    /// to (not past) the `}` that closes the enclosing block.
+    pub fn recover(&mut self) {
+        let mut depth = 0usize;
+        while let Some(t) = self.peek() {
+            match t.kind {
+                TokKind::LParen | TokKind::LBracket | TokKind::LBrace | TokKind::MapStart => {
+                    depth += 1
+                }
+                TokKind::RParen | TokKind::RBracket | TokKind::RBrace if depth > 0 => depth -= 1,
+                TokKind::RBrace => return,
+                TokKind::Semi if depth == 0 => {
+                    self.pos += 1;
+                    return;
+                }
+                _ => {}
+            }
+            self.pos += 1;
+        }
+    }
+
+    /// Statements until the `}` of the enclosing block (not consumed) or the
+    /// end of the input.
+    pub fn items(&mut self, ctx: Ctx) -> Vec<Item> {
+        let mut items = Vec::new();
+        while let Some(t) = self.peek() {
+            match t.kind {
+                TokKind::RBrace if !ctx.top => break,
+                TokKind::RBrace | TokKind::RParen | TokKind::RBracket => {
+                    let text = self.text(t);
+                    let open = match text {
+                        "}" => "{",
+                        ")" => "(",
+                        _ => "[",
+                    };
+                    self.error(Diagnostic::new(
+                        &codes::UNMATCHED_CLOSE,
+                        t.span,
+                        &[text, open],
+                    ));
+                    self.pos += 1;
+                    continue;
+                }
+                _ => {}
+            }
+            if let Some(result) = self.motion(ctx) {
+                if let Ok(m) = result {
+                    items.push(Item::Motion(m));
+                }
+                continue;
+            }
+            let code = self.plain_statement(ctx);
+            if code.is_empty() {
+                // a closer the plain parser refuses: avoid looping forever
+                self.pos += 1;
+            } else {
+                items.push(Item::Code(code));
+            }
+        }
+        items
+    }
+
+    /// A diagnostic at the current position for a statement missing its `;`.
+    /// Returns the `;` if there is one; `}` and the end are fine too.
+    pub fn end_of_statement(&mut self, what: &str) -> Result<Option<Tok>, ()> {
+        if let Some(semi) = self.eat(TokKind::Semi) {
+            return Ok(Some(semi));
+        }
+        if self.peek().is_none() || self.at(TokKind::RBrace) {
+            return Ok(None);
+        }
+        let found = self.found();
+        self.error(Diagnostic::new(
+            &codes::MISSING_SEMICOLON,
+            self.here(),
+            &[what, &found],
+        ));
+        self.recover();
+        Err(())
+    }
+}

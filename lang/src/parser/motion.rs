@@ -1,0 +1,447 @@
+//! Motion statements: `robot`, `card`, `path`, `from`, `line`, `arc`,
+//! `move`, `goto`, `wait`, `home`.
+
+use super::{
+    ArcShape, Code, Ctx, Motion, MotionKind, Name, Parser, PathDecl, Piece, Profile, ProfileArg,
+};
+use crate::codes;
+use crate::diagnostic::Diagnostic;
+use crate::span::Span;
+use crate::suggest;
+use crate::token::{Tok, TokKind};
+
+/// The velocity profiles a `move` takes.
+pub const PROFILES: &[&str] = &["cruise", "time_optimal", "constant_energy", "speed"];
+
+/// Which statement a word at a statement start begins.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Shape {
+    Settings,
+    Path,
+    From,
+    Line,
+    Arc,
+    Move,
+    Goto,
+    Wait,
+    Home,
+}
+
+fn starts_operand(t: Tok) -> bool {
+    matches!(
+        t.kind,
+        TokKind::Ident
+            | TokKind::Int
+            | TokKind::RadixInt
+            | TokKind::Float
+            | TokKind::Quantity
+            | TokKind::Str
+            | TokKind::Template
+            | TokKind::Char
+            | TokKind::LParen
+    )
+}
+
+impl<'s> Parser<'s> {
+    fn is_ident(&self, t: Option<Tok>, word: Option<&str>) -> bool {
+        t.is_some_and(|t| t.kind == TokKind::Ident && word.is_none_or(|w| self.text(t) == w))
+    }
+
+    /// The statement the current token starts, judged by its shape.
+    pub(crate) fn motion_shape(&self, ctx: Ctx) -> Option<Shape> {
+        let t = self.peek()?;
+        if t.kind != TokKind::Ident {
+            return None;
+        }
+        let next = self.peek_at(1);
+        let shape = match self.text(t) {
+            "robot" | "card"
+                if self.is_ident(next, None)
+                    && self.peek_at(2).is_some_and(|t| t.kind == TokKind::LBrace) =>
+            {
+                Shape::Settings
+            }
+            "path"
+                if self.is_ident(next, None)
+                    && self.peek_at(2).is_some_and(|t| t.kind == TokKind::LBrace) =>
+            {
+                Shape::Path
+            }
+            "from" if ctx.in_path && next.is_some_and(starts_operand) => Shape::From,
+            "line" if self.is_ident(next, Some("to")) => Shape::Line,
+            "arc" if self.is_ident(next, Some("to")) => Shape::Arc,
+            "move" if next.is_some_and(starts_operand) => {
+                if next.is_some_and(|n| n.kind == TokKind::LParen) && !self.word_after_parens(1) {
+                    return None;
+                }
+                Shape::Move
+            }
+            "goto" if next.is_some_and(starts_operand) => Shape::Goto,
+            "wait" if next.is_some_and(starts_operand) => Shape::Wait,
+            "home" if next.is_none_or(|n| n.kind == TokKind::Semi) => Shape::Home,
+            _ => return None,
+        };
+        Some(shape)
+    }
+
+    /// `move (…) WORD`: is there a word right after the group at `offset`?
+    fn word_after_parens(&self, offset: usize) -> bool {
+        let mut depth = 0usize;
+        let mut i = self.pos + offset;
+        while let Some(t) = self.tokens.get(i) {
+            match t.kind {
+                TokKind::LParen | TokKind::LBracket | TokKind::LBrace | TokKind::MapStart => {
+                    depth += 1
+                }
+                TokKind::RParen | TokKind::RBracket | TokKind::RBrace => {
+                    depth = depth.saturating_sub(1);
+                    if depth == 0 {
+                        return self
+                            .tokens
+                            .get(i + 1)
+                            .is_some_and(|t| t.kind == TokKind::Ident);
+                    }
+                }
+                TokKind::Semi => return false,
+                _ => {}
+            }
+            i += 1;
+        }
+        false
+    }
+
+    /// A motion statement at the current token: `None` if there is none,
+    /// `Some(Err)` if there was one and it was diagnosed and skipped.
+    pub(crate) fn motion(&mut self, ctx: Ctx) -> Option<Result<Motion, ()>> {
+        let shape = self.motion_shape(ctx)?;
+        let start = self.here().start;
+        let result = match shape {
+            Shape::Settings => self.settings_block().map(MotionKind::Settings),
+            Shape::Path => self.path(ctx),
+            Shape::From => {
+                let kw = self.bump();
+                self.required(
+                    ctx,
+                    kw,
+                    "the start point",
+                    "for example `from (150 mm, 350 mm);`",
+                    &|_| false,
+                )
+                .map(MotionKind::From)
+            }
+            Shape::Line => self.line(ctx),
+            Shape::Arc => self.arc(ctx),
+            Shape::Move => self.move_(ctx),
+            Shape::Goto => {
+                let kw = self.bump();
+                self.required(
+                    ctx,
+                    kw,
+                    "a point or a path end",
+                    "for example `goto weld.start;`",
+                    &|_| false,
+                )
+                .map(MotionKind::Goto)
+            }
+            Shape::Wait => {
+                let kw = self.bump();
+                self.required(ctx, kw, "a duration", "for example `wait 500 ms;`", &|_| {
+                    false
+                })
+                .map(MotionKind::Wait)
+            }
+            Shape::Home => {
+                self.bump();
+                Ok(MotionKind::Home)
+            }
+        };
+        let Ok(kind) = result else {
+            self.recover();
+            return Some(Err(()));
+        };
+        let what = match shape {
+            Shape::Settings | Shape::Path => {
+                // a block: `;` after it is optional
+                let semi = self.eat(TokKind::Semi);
+                let end = self.prev_end();
+                return Some(Ok(Motion {
+                    kind,
+                    span: Span::new(start, end),
+                    semi,
+                }));
+            }
+            Shape::From => "from",
+            Shape::Line => "line",
+            Shape::Arc => "arc",
+            Shape::Move => "move",
+            Shape::Goto => "goto",
+            Shape::Wait => "wait",
+            Shape::Home => "home",
+        };
+        let end = self.prev_end();
+        let semi = self.end_of_statement(what).ok()?;
+        Some(Ok(Motion {
+            kind,
+            span: Span::new(start, end),
+            semi,
+        }))
+    }
+
+    /// An expression that must not be empty, after keyword `kw`.
+    fn required(
+        &mut self,
+        ctx: Ctx,
+        kw: Tok,
+        what: &str,
+        help: &str,
+        stop: &dyn Fn(&Parser) -> bool,
+    ) -> Result<Code, ()> {
+        let code = self.code(ctx, stop);
+        if code.is_empty() {
+            let kw_text = self.text(kw).to_string();
+            let found = self.found();
+            self.error(
+                Diagnostic::new(
+                    &codes::MISSING_EXPRESSION,
+                    self.here(),
+                    &[what, &kw_text, help],
+                )
+                .with_label(kw.span, format!("found {found} after this")),
+            );
+            return Err(());
+        }
+        Ok(code)
+    }
+
+    fn name(&mut self) -> Name {
+        let t = self.bump();
+        Name {
+            text: self.text(t).to_string(),
+            span: t.span,
+        }
+    }
+
+    fn path(&mut self, ctx: Ctx) -> Result<MotionKind, ()> {
+        self.bump(); // path
+        let name = self.name();
+        let open = self.bump(); // {
+        let body = self.block_items(Ctx {
+            in_path: true,
+            ..ctx
+        });
+        let close = self.eat(TokKind::RBrace);
+        if close.is_none() {
+            self.error(Diagnostic::new(
+                &codes::UNCLOSED_DELIMITER,
+                open.span,
+                &["{", "}"],
+            ));
+        }
+        Ok(MotionKind::Path(PathDecl {
+            name,
+            body,
+            open,
+            close,
+        }))
+    }
+
+    fn line(&mut self, ctx: Ctx) -> Result<MotionKind, ()> {
+        let kw = self.bump();
+        let to_kw = self.bump();
+        let to = self.required(
+            ctx,
+            to_kw,
+            "the end point",
+            "for example `line to (450 mm, 350 mm);`",
+            &|p| p.at_any_word(PROFILES),
+        )?;
+        if ctx.in_path {
+            if self.at_any_word(PROFILES) {
+                let prof = self.profile(ctx, kw)?;
+                self.error(
+                    Diagnostic::new(&codes::PROFILE_IN_PATH, prof.span, &[&prof.name.text])
+                        .with_label(kw.span, "this segment is part of a path"),
+                );
+                return Err(());
+            }
+            return Ok(MotionKind::Line { to, profile: None });
+        }
+        let profile = self.profile_after(ctx, kw, &to)?;
+        Ok(MotionKind::Line {
+            to,
+            profile: Some(profile),
+        })
+    }
+
+    fn arc(&mut self, ctx: Ctx) -> Result<MotionKind, ()> {
+        const SHAPE_WORDS: &[&str] = &["radius", "center", "via", "cw", "ccw"];
+        let kw = self.bump();
+        let to_kw = self.bump();
+        let to = self.required(
+            ctx,
+            to_kw,
+            "the end point",
+            "for example `arc to (666.5 mm, 225 mm) radius 250 mm cw;`",
+            &|p| p.at_any_word(SHAPE_WORDS) || p.at_any_word(PROFILES),
+        )?;
+        let shape = if self.at_word("radius") || self.at_word("center") {
+            let word = self.bump();
+            let is_radius = self.text(word) == "radius";
+            let (what, help) = if is_radius {
+                ("a radius", "for example `radius 250 mm cw`")
+            } else {
+                (
+                    "the centre point",
+                    "for example `center (450 mm, 100 mm) ccw`",
+                )
+            };
+            let value = self.required(ctx, word, what, help, &|p| {
+                p.at_any_word(&["cw", "ccw"]) || p.at_any_word(PROFILES)
+            })?;
+            let dir = self.direction()?;
+            if is_radius {
+                ArcShape::Radius { radius: value, dir }
+            } else {
+                ArcShape::Center { center: value, dir }
+            }
+        } else if self.at_word("via") {
+            let word = self.bump();
+            let via = self.required(
+                ctx,
+                word,
+                "a point on the arc",
+                "for example `via (500 mm, 300 mm)`",
+                &|p| p.at_any_word(PROFILES),
+            )?;
+            ArcShape::Via(via)
+        } else {
+            let found = self.found();
+            self.error(
+                Diagnostic::new(&codes::ARC_KIND, self.here(), &[&found])
+                    .with_label(kw.span, "in this arc"),
+            );
+            return Err(());
+        };
+        if !ctx.in_path {
+            self.error(Diagnostic::new(
+                &codes::SEGMENT_OUTSIDE_PATH,
+                kw.span,
+                &["arc"],
+            ));
+            return Err(());
+        }
+        if self.at_any_word(PROFILES) {
+            let prof = self.profile(ctx, kw)?;
+            self.error(Diagnostic::new(
+                &codes::PROFILE_IN_PATH,
+                prof.span,
+                &[&prof.name.text],
+            ));
+            return Err(());
+        }
+        Ok(MotionKind::Arc { to, shape })
+    }
+
+    fn direction(&mut self) -> Result<Name, ()> {
+        if self.at_any_word(&["cw", "ccw"]) {
+            return Ok(self.name());
+        }
+        let found = self.found();
+        let mut d = Diagnostic::new(&codes::ARC_DIRECTION, self.here(), &[&found]);
+        if let Some(t) = self.peek().filter(|t| t.kind == TokKind::Ident)
+            && let Some(s) = suggest::did_you_mean(self.text(t), &["cw", "ccw"])
+        {
+            d = d.with_help(format!("did you mean `{s}`?"));
+        }
+        self.error(d);
+        Err(())
+    }
+
+    fn move_(&mut self, ctx: Ctx) -> Result<MotionKind, ()> {
+        let kw = self.bump();
+        let target = self.required(
+            ctx,
+            kw,
+            "the path to move along",
+            "for example `move weld cruise;`",
+            &|p| p.at_any_word(PROFILES),
+        )?;
+        let profile = self.profile_after(ctx, kw, &target)?;
+        Ok(MotionKind::Move { target, profile })
+    }
+
+    /// The profile after an expression: present, misspelt (two operands
+    /// side by side, the second a word), or missing.
+    fn profile_after(&mut self, ctx: Ctx, kw: Tok, target: &Code) -> Result<Profile, ()> {
+        if self.at_any_word(PROFILES) {
+            return self.profile(ctx, kw);
+        }
+        let kw_text = self.text(kw);
+        let what = if kw_text == "move" { "move" } else { "line to" };
+        // `move weld cruse;`: the target swallowed the misspelt profile word
+        let mut prev_operand = false;
+        for piece in &target.pieces {
+            if let Piece::Tok(t) = piece
+                && t.kind == TokKind::Ident
+                && prev_operand
+            {
+                let word = self.text(*t).to_string();
+                let help = suggest::help_for(&word, PROFILES, "the profiles are");
+                self.error(
+                    Diagnostic::new(&codes::UNKNOWN_PROFILE, t.span, &[&word, &help])
+                        .with_label(kw.span, format!("in this `{what}`")),
+                );
+                return Err(());
+            }
+            prev_operand = match piece {
+                Piece::Tok(t) => t.kind.ends_operand(),
+                Piece::Block(_) => false,
+                _ => true,
+            };
+        }
+        let span = kw.span.to(target.span);
+        self.error(
+            Diagnostic::new(&codes::MISSING_PROFILE, span, &[what]).with_label(
+                Span::at(target.span.end),
+                format!("expected a profile here, found {}", self.found()),
+            ),
+        );
+        Err(())
+    }
+
+    /// A profile word and its argument, then an optional `clamp`.
+    fn profile(&mut self, ctx: Ctx, kw: Tok) -> Result<Profile, ()> {
+        let _ = kw;
+        let word = self.bump();
+        let name = Name {
+            text: self.text(word).to_string(),
+            span: word.span,
+        };
+        let arg = match name.text.as_str() {
+            "constant_energy" if self.at_word("max") => ProfileArg::Max(self.bump().span),
+            "constant_energy" => ProfileArg::Expr(self.required(
+                ctx,
+                word,
+                "an energy",
+                "for example `constant_energy 2 J` or `constant_energy max`",
+                &|p| p.at_word("clamp"),
+            )?),
+            "speed" => ProfileArg::Expr(self.required(
+                ctx,
+                word,
+                "a path speed",
+                "for example `speed 40 mm/s` or `speed |s| 40 mm/s + s / 1 s`",
+                &|p| p.at_word("clamp"),
+            )?),
+            _ => ProfileArg::None,
+        };
+        let clamp = self.at_word("clamp").then(|| self.bump().span);
+        let span = Span::new(word.span.start, self.prev_end());
+        Ok(Profile {
+            name,
+            arg,
+            clamp,
+            span,
+        })
+    }
+}
