@@ -1,0 +1,274 @@
+//! A continuous chain of segments parameterised by arc length λ, and its
+//! sampling for the planner.
+
+use nalgebra::Vector3;
+
+use super::{CORNER_ANGLE, GeometryError, MAX_COORDINATE, Point, Segment, TOLERANCE};
+
+/// The most samples [`Path::sample`] and [`Path::sample_points`] produce
+/// (10⁷, some 400 MB of points): a smaller step is an error rather than an
+/// allocation that takes the machine down.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// Segments joined end to start, with λ = arc length from the path's start.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Path {
+    segments: Vec<Segment>,
+    /// λ at the start of each segment, and the total length last
+    /// (`segments.len() + 1` entries, strictly increasing).
+    starts: Vec<f64>,
+}
+
+/// A tangent break between two consecutive segments, where the planner has
+/// to stop or slow down.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Corner {
+    /// The segment that starts at the corner.
+    pub segment: usize,
+    /// λ of the corner.
+    pub lambda: f64,
+    /// Angle between the incoming and outgoing tangents, radians (0, π].
+    pub angle: f64,
+}
+
+/// Checks one segment on its own: finite, within [`MAX_COORDINATE`], with
+/// length, and for an arc a well-formed basis and sweep.
+pub(super) fn check_segment(segment: usize, seg: &Segment) -> Result<(), GeometryError> {
+    let finite = |v: &Vector3<f64>| v.iter().all(|c| c.is_finite());
+    let in_range = |v: &Vector3<f64>| v.amax() <= MAX_COORDINATE;
+    match seg {
+        Segment::Line { start, end } => {
+            if !finite(start) || !finite(end) {
+                return Err(GeometryError::NonFinite { segment });
+            }
+            if !in_range(start) || !in_range(end) {
+                return Err(GeometryError::OutOfRange { segment });
+            }
+        }
+        Segment::Arc {
+            center,
+            radius,
+            u,
+            v,
+            sweep,
+        } => {
+            if !finite(center)
+                || !finite(u)
+                || !finite(v)
+                || !radius.is_finite()
+                || !sweep.is_finite()
+            {
+                return Err(GeometryError::NonFinite { segment });
+            }
+            let orthonormal = (u.norm() - 1.0).abs() <= 1e-9
+                && (v.norm() - 1.0).abs() <= 1e-9
+                && u.dot(v).abs() <= 1e-9;
+            let sweep_ok = *sweep != 0.0 && sweep.abs() <= std::f64::consts::TAU * (1.0 + 1e-12);
+            if !orthonormal || !sweep_ok || *radius <= 0.0 {
+                return Err(GeometryError::MalformedArc { segment });
+            }
+            if !in_range(center) || *radius > MAX_COORDINATE {
+                return Err(GeometryError::OutOfRange { segment });
+            }
+        }
+    }
+    let length = seg.length();
+    if !length.is_finite() {
+        return Err(GeometryError::NonFinite { segment });
+    }
+    if length <= TOLERANCE {
+        return Err(GeometryError::ZeroLength { segment });
+    }
+    Ok(())
+}
+
+/// Number of equal intervals of at most `step` for a segment of length
+/// `len`, as f64 so that absurd counts are caught before any conversion.
+fn intervals(len: f64, step: f64) -> f64 {
+    let mut k = (len / step).ceil().max(1.0);
+    // len / k can still round to just above step; a bounded correction.
+    for _ in 0..3 {
+        if k < MAX_SAMPLES as f64 && len / k > step {
+            k += 1.0;
+        }
+    }
+    k
+}
+
+impl Path {
+    /// A path from segments that are each well formed and join within
+    /// [`TOLERANCE`].
+    pub fn from_segments(segments: Vec<Segment>) -> Result<Path, GeometryError> {
+        if segments.is_empty() {
+            return Err(GeometryError::EmptyPath);
+        }
+        let mut starts = Vec::with_capacity(segments.len() + 1);
+        let mut lambda = 0.0;
+        for (i, seg) in segments.iter().enumerate() {
+            check_segment(i, seg)?;
+            if i > 0 {
+                let distance = (seg.start() - segments[i - 1].end()).norm();
+                if distance > TOLERANCE {
+                    return Err(GeometryError::Gap {
+                        segment: i,
+                        distance,
+                    });
+                }
+            }
+            starts.push(lambda);
+            let next = lambda + seg.length();
+            // Within the coordinate range this holds unless a path has
+            // millions of kilometre-long segments; λ must strictly increase.
+            if !(next > lambda && next - lambda > 0.5 * seg.length()) {
+                return Err(GeometryError::OutOfRange { segment: i });
+            }
+            lambda = next;
+        }
+        starts.push(lambda);
+        Ok(Path { segments, starts })
+    }
+
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
+    }
+
+    /// Total arc length, metres.
+    pub fn length(&self) -> f64 {
+        self.starts[self.segments.len()]
+    }
+
+    pub fn start(&self) -> Point {
+        self.segments[0].start()
+    }
+
+    pub fn end(&self) -> Point {
+        self.segments[self.segments.len() - 1].end()
+    }
+
+    /// λ at the start of segment `index`; the total length for an index past
+    /// the last segment.
+    pub fn segment_start(&self, index: usize) -> f64 {
+        self.starts[index.min(self.segments.len())]
+    }
+
+    /// The segment holding λ and the arc length within it. λ is clamped into
+    /// the path (NaN counts as 0); at a boundary it is the segment that
+    /// starts there, except at the very end.
+    pub fn locate(&self, lambda: f64) -> (usize, f64) {
+        let n = self.segments.len();
+        let l = if lambda.is_nan() {
+            0.0
+        } else {
+            lambda.clamp(0.0, self.length())
+        };
+        let i = self.starts[1..n].partition_point(|&s| s <= l);
+        let s = (l - self.starts[i]).clamp(0.0, self.segments[i].length());
+        (i, s)
+    }
+
+    pub fn point_at(&self, lambda: f64) -> Point {
+        let (i, s) = self.locate(lambda);
+        self.segments[i].point_at(s)
+    }
+
+    /// Unit tangent at λ; at a corner, the tangent of the segment that
+    /// starts there.
+    pub fn tangent_at(&self, lambda: f64) -> Vector3<f64> {
+        let (i, s) = self.locate(lambda);
+        self.segments[i].tangent_at(s)
+    }
+
+    /// Junctions where the tangent turns by more than [`CORNER_ANGLE`].
+    pub fn corners(&self) -> Vec<Corner> {
+        self.segments
+            .windows(2)
+            .enumerate()
+            .filter_map(|(i, pair)| {
+                let a = pair[0].tangent_at(pair[0].length());
+                let b = pair[1].tangent_at(0.0);
+                let angle = a.cross(&b).norm().atan2(a.dot(&b));
+                (angle > CORNER_ANGLE).then_some(Corner {
+                    segment: i + 1,
+                    lambda: self.starts[i + 1],
+                    angle,
+                })
+            })
+            .collect()
+    }
+
+    /// Intervals per segment for `step`, checked.
+    fn plan(&self, step: f64) -> Result<usize, GeometryError> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(GeometryError::BadStep { step });
+        }
+        let count = self
+            .segments
+            .iter()
+            .map(|seg| intervals(seg.length(), step))
+            .sum::<f64>()
+            + 1.0;
+        if count > MAX_SAMPLES as f64 {
+            return Err(GeometryError::TooManySamples {
+                step,
+                count,
+                limit: MAX_SAMPLES,
+            });
+        }
+        Ok(count as usize)
+    }
+
+    /// Walks the samples in order, segment by segment, calling
+    /// `emit(λ, segment, s)`. Interior samples that rounding would put on or
+    /// past the next boundary, or not above the previous sample, are skipped,
+    /// so λ strictly increases and every boundary is emitted exactly.
+    fn walk(&self, step: f64, mut emit: impl FnMut(f64, usize, f64)) {
+        for (i, seg) in self.segments.iter().enumerate() {
+            let len = seg.length();
+            let k = intervals(len, step) as usize;
+            let h = len / k as f64;
+            let base = self.starts[i];
+            let next = self.starts[i + 1];
+            emit(base, i, 0.0);
+            let mut last = base;
+            for j in 1..k {
+                let s = j as f64 * h;
+                let lambda = base + s;
+                if lambda > last && lambda < next {
+                    emit(lambda, i, s);
+                    last = lambda;
+                }
+            }
+        }
+        let n = self.segments.len();
+        emit(self.length(), n - 1, self.segments[n - 1].length());
+    }
+
+    /// λ values for sampling at `step`: every segment boundary exactly (the
+    /// first 0, the last the length), uniform within each segment with
+    /// spacing at most `step` (up to the rounding of λ itself), strictly
+    /// increasing.
+    pub fn sample(&self, step: f64) -> Result<Vec<f64>, GeometryError> {
+        let count = self.plan(step)?;
+        let mut out = Vec::with_capacity(count);
+        self.walk(step, |lambda, _, _| out.push(lambda));
+        Ok(out)
+    }
+
+    /// The samples of [`Path::sample`] with their points and segment index,
+    /// written into `out` (cleared first; its allocation is reused). Walks
+    /// the segments in order, so it costs one point evaluation per sample.
+    pub fn sample_points(
+        &self,
+        step: f64,
+        out: &mut Vec<(f64, Point, usize)>,
+    ) -> Result<(), GeometryError> {
+        let count = self.plan(step)?;
+        out.clear();
+        out.reserve(count);
+        let segments = &self.segments;
+        self.walk(step, |lambda, i, s| {
+            out.push((lambda, segments[i].point_at(s), i))
+        });
+        Ok(())
+    }
+}

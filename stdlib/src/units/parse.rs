@@ -1,0 +1,296 @@
+//! Reading a unit's spelling (`mm`, `rad/s^2`, `kg*m^2`, `N·m`) into the SI
+//! value of one such unit, and suggesting a known unit for a misspelt one.
+
+use std::f64::consts::PI;
+
+use super::{Dim, Quantity, UnitError};
+
+/// Every simple unit: name, SI value, dimension. Names are case-sensitive
+/// (`mm` is not `Mm`); the micro sign is accepted both as `µ` (U+00B5) and
+/// as Greek `μ` (U+03BC), and as `u` for ASCII keyboards.
+const SIMPLE: &[(&str, f64, Dim)] = &[
+    // length
+    ("m", 1.0, Dim::LENGTH),
+    ("cm", 1e-2, Dim::LENGTH),
+    ("mm", 1e-3, Dim::LENGTH),
+    ("um", 1e-6, Dim::LENGTH),
+    ("µm", 1e-6, Dim::LENGTH),
+    ("μm", 1e-6, Dim::LENGTH),
+    ("in", 0.0254, Dim::LENGTH),
+    // angle
+    ("rad", 1.0, Dim::ANGLE),
+    ("mrad", 1e-3, Dim::ANGLE),
+    ("deg", PI / 180.0, Dim::ANGLE),
+    ("°", PI / 180.0, Dim::ANGLE),
+    ("rev", 2.0 * PI, Dim::ANGLE),
+    // time
+    ("s", 1.0, Dim::TIME),
+    ("ms", 1e-3, Dim::TIME),
+    ("us", 1e-6, Dim::TIME),
+    ("µs", 1e-6, Dim::TIME),
+    ("μs", 1e-6, Dim::TIME),
+    ("min", 60.0, Dim::TIME),
+    // mass
+    ("kg", 1.0, Dim::MASS),
+    ("g", 1e-3, Dim::MASS),
+    // derived
+    ("Hz", 1.0, Dim::FREQUENCY),
+    ("rpm", 2.0 * PI / 60.0, Dim::ANGULAR_VELOCITY),
+    ("N", 1.0, Dim::FORCE),
+    ("J", 1.0, Dim::ENERGY),
+    ("Nm", 1.0, Dim::TORQUE),
+];
+
+/// Every simple unit name, for a lexer that recognises a unit after a
+/// number. Compound units (`rad/s^2`) are built from these by
+/// [`parse_unit`].
+pub const UNIT_NAMES: &[&str] = &[
+    "m", "cm", "mm", "um", "µm", "μm", "in", "rad", "mrad", "deg", "°", "rev", "s", "ms", "us",
+    "µs", "μs", "min", "kg", "g", "Hz", "rpm", "N", "J", "Nm",
+];
+
+/// Words people write for a unit that are not its symbol. Checked before
+/// edit distance, which would for instance find `deg` as near to `sec` as `s`.
+const ALIASES: &[(&str, &str)] = &[
+    ("sec", "s"),
+    ("secs", "s"),
+    ("second", "s"),
+    ("seconds", "s"),
+    ("msec", "ms"),
+    ("msecs", "ms"),
+    ("usec", "us"),
+    ("usecs", "us"),
+    ("mins", "min"),
+    ("minute", "min"),
+    ("minutes", "min"),
+    ("meter", "m"),
+    ("metre", "m"),
+    ("meters", "m"),
+    ("metres", "m"),
+    ("millimeter", "mm"),
+    ("millimetre", "mm"),
+    ("millimeters", "mm"),
+    ("millimetres", "mm"),
+    ("inch", "in"),
+    ("inches", "in"),
+    ("rads", "rad"),
+    ("radian", "rad"),
+    ("radians", "rad"),
+    ("degs", "deg"),
+    ("degree", "deg"),
+    ("degrees", "deg"),
+    ("revs", "rev"),
+    ("gram", "g"),
+    ("grams", "g"),
+    ("kilogram", "kg"),
+    ("kilograms", "kg"),
+    ("joule", "J"),
+    ("joules", "J"),
+    ("newton", "N"),
+    ("hertz", "Hz"),
+    ("cps", "Hz"),
+];
+
+/// The SI value of one simple unit (`"mm"` → 0.001 m), if it is one.
+pub fn simple_unit(name: &str) -> Option<Quantity> {
+    SIMPLE
+        .iter()
+        .find(|(n, _, _)| *n == name)
+        .map(|&(_, v, d)| Quantity::new(v, d))
+}
+
+/// The known unit a misspelt name most likely meant: the same letters in
+/// another case (`MM`), a spelled-out or common alias (`sec`, `degrees`),
+/// a known unit with a trailing power (`m2` → `m^2`), or the nearest name by
+/// edit distance when it is close enough to be a typo (`msec` → `ms`).
+pub fn suggest_unit(name: &str) -> Option<String> {
+    if let Some(n) = UNIT_NAMES.iter().find(|n| n.eq_ignore_ascii_case(name)) {
+        return Some(n.to_string());
+    }
+    let lower = name.to_lowercase();
+    if let Some((_, to)) = ALIASES.iter().find(|(from, _)| *from == lower) {
+        return Some(to.to_string());
+    }
+    let stem = name.trim_end_matches(|c: char| c.is_ascii_digit());
+    if stem.len() < name.len() && simple_unit(stem).is_some() {
+        return Some(format!("{stem}^{}", &name[stem.len()..]));
+    }
+    let len = name.chars().count();
+    if len > 40 {
+        return None;
+    }
+    let limit = if len <= 3 { 1 } else { 2 };
+    let a: Vec<char> = name.chars().collect();
+    UNIT_NAMES
+        .iter()
+        .map(|n| {
+            let b: Vec<char> = n.chars().collect();
+            (edit_distance(&a, &b), n)
+        })
+        .filter(|&(dist, n)| dist <= limit && dist < n.chars().count().max(len))
+        .min_by_key(|&(dist, n)| (dist, a.first() != n.chars().next().as_ref()))
+        .map(|(_, n)| n.to_string())
+}
+
+/// Optimal-string-alignment distance: insertions, deletions, substitutions
+/// and swaps of neighbours each cost 1.
+fn edit_distance(a: &[char], b: &[char]) -> usize {
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut v = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                v = v.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = v;
+        }
+    }
+    d[a.len()][b.len()]
+}
+
+/// The SI value of one of the unit `text`: `"mm"` → 0.001 m, `"rad/s^2"`
+/// → 1 rad/s², `"deg/s"` → 0.01745… rad/s.
+///
+/// Grammar: `factor (op factor)*` with `op` one of `/`, `*`, `·`, read left
+/// to right (`m/s/s` is m/s²), and `factor` a simple unit name (or `1`)
+/// with an optional exponent `^n`, `^-n` or superscript (`²`, `³`, `⁻¹`).
+/// Spaces around operators are allowed.
+pub fn parse_unit(text: &str) -> Result<Quantity, UnitError> {
+    let syntax = |message: &str| UnitError::Syntax {
+        text: text.to_string(),
+        message: message.to_string(),
+    };
+    let overflow = || UnitError::ExponentOverflow {
+        context: format!("the unit `{text}`"),
+    };
+    let chars: Vec<char> = text.chars().collect();
+    let mut pos = 0;
+    let skip_spaces = |pos: &mut usize| {
+        while *pos < chars.len() && chars[*pos].is_whitespace() {
+            *pos += 1;
+        }
+    };
+    let mut result = Quantity::dimensionless(1.0);
+    let mut divide = false;
+    skip_spaces(&mut pos);
+    if pos == chars.len() {
+        return Err(syntax("it is empty"));
+    }
+    loop {
+        // factor
+        let start = pos;
+        while pos < chars.len() && is_name_char(chars[pos]) {
+            pos += 1;
+        }
+        if start == pos {
+            return Err(match chars.get(pos) {
+                Some(c) => syntax(&format!("expected a unit name, found `{c}`")),
+                None => syntax("expected a unit name at the end"),
+            });
+        }
+        let name: String = chars[start..pos].iter().collect();
+        let one = if name == "1" {
+            Quantity::dimensionless(1.0)
+        } else if let Some(q) = simple_unit(&name) {
+            q
+        } else if name.chars().all(|c| c.is_ascii_digit()) {
+            return Err(syntax(&format!(
+                "`{name}` cannot stand in a unit (only `1` can, as in `1/s`)"
+            )));
+        } else {
+            return Err(UnitError::Unknown {
+                suggestion: suggest_unit(&name),
+                unit: name,
+            });
+        };
+        // exponent
+        let exponent = read_exponent(&chars, &mut pos).map_err(|m| syntax(&m))?;
+        let power = one.powi(exponent).map_err(|_| overflow())?;
+        result = if divide {
+            result.checked_div(power)
+        } else {
+            result.checked_mul(power)
+        }
+        .map_err(|_| overflow())?;
+        // operator or end
+        skip_spaces(&mut pos);
+        match chars.get(pos) {
+            None => return Ok(result),
+            Some('/') => divide = true,
+            Some('*' | '·' | '⋅') => divide = false,
+            Some(c) => {
+                return Err(syntax(&format!(
+                    "expected `*`, `/` or the end after `{name}`, found `{c}`"
+                )));
+            }
+        }
+        pos += 1;
+        skip_spaces(&mut pos);
+    }
+}
+
+fn is_name_char(c: char) -> bool {
+    c.is_alphabetic() || c.is_ascii_digit() || c == '°'
+}
+
+fn superscript_digit(c: char) -> Option<u32> {
+    "⁰¹²³⁴⁵⁶⁷⁸⁹".chars().position(|d| d == c).map(|p| p as u32)
+}
+
+/// An optional exponent after a unit name: `^n`, `^-n`, `^+n` or
+/// superscript digits with an optional `⁻`. 1 when there is none.
+fn read_exponent(chars: &[char], pos: &mut usize) -> Result<i32, String> {
+    let mut negative = false;
+    let mut digits: Vec<u32> = Vec::new();
+    match chars.get(*pos) {
+        Some('^') => {
+            *pos += 1;
+            match chars.get(*pos) {
+                Some('-') => {
+                    negative = true;
+                    *pos += 1;
+                }
+                Some('+') => *pos += 1,
+                _ => {}
+            }
+            while let Some(v) = chars.get(*pos).and_then(|c| c.to_digit(10)) {
+                digits.push(v);
+                *pos += 1;
+            }
+            if digits.is_empty() {
+                return Err("expected a whole number after `^`".into());
+            }
+        }
+        Some(&c) if c == '⁻' || superscript_digit(c).is_some() => {
+            if c == '⁻' {
+                negative = true;
+                *pos += 1;
+            }
+            while let Some(v) = chars.get(*pos).and_then(|&c| superscript_digit(c)) {
+                digits.push(v);
+                *pos += 1;
+            }
+            if digits.is_empty() {
+                return Err("expected superscript digits after `⁻`".into());
+            }
+        }
+        _ => return Ok(1),
+    }
+    let mut n: i32 = 0;
+    for v in digits {
+        n = n
+            .checked_mul(10)
+            .and_then(|n| n.checked_add(v as i32))
+            .ok_or("the exponent is too large")?;
+    }
+    Ok(if negative { -n } else { n })
+}
