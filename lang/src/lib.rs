@@ -10,5 +10,13 @@ pub mod units;
 
 pub use diagnostic::{Diagnostic, Label, Severity, line_col};
 pub use span::Span;
+pub mod globals;
 pub mod parser;
+pub mod source_map;
 pub mod suggest;
+pub mod translate;
+
+pub use parser::parse;
+pub use source_map::SourceMap;
+pub use translate::{Translation, translate};
+pub mod render;

@@ -94,6 +94,9 @@ impl<'s> Parser<'s> {
     fn piece(&mut self, code: &mut Code, ctx: Ctx) {
         let t = self.bump();
         let after_operand = code.ends_operand(self.source);
+        // `for (x, i) in …` binds names: not a point
+        let after_for = matches!(code.pieces.last(),
+            Some(Piece::Tok(k)) if k.kind == TokKind::Keyword && k.text(self.source) == "for");
         match t.kind {
             TokKind::Quantity => code.push(Piece::Quantity(Quantity {
                 minus: None,
@@ -111,7 +114,7 @@ impl<'s> Parser<'s> {
                 }));
             }
             TokKind::LParen => {
-                let piece = self.parens(t, after_operand, ctx);
+                let piece = self.parens(t, after_operand || after_for, ctx);
                 code.push(piece);
             }
             TokKind::LBracket => {

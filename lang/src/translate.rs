@@ -1,0 +1,428 @@
+//! Translation of a parsed script into plain Rhai, per docs/translation.md.
+//!
+//! Plain tokens are copied with the whitespace and comments between them, so
+//! they stay on their source line; rewritten constructs are generated text
+//! mapped to the user span they came from. Tokens a rewrite consumes (like
+//! `robot puma560 {`) leave only their newlines behind.
+
+use crate::diagnostic::Diagnostic;
+use crate::globals::{self, Globals};
+use crate::lexer::lex;
+use crate::parser::{
+    ArcShape, Ast, Code, Item, Motion, MotionKind, Piece, Profile, ProfileArg, SettingValue,
+    SettingsBlock, parse, settings::BLOCKS,
+};
+use crate::source_map::SourceMap;
+use crate::span::Span;
+use crate::token::{Tok, TokKind};
+
+/// A translated script: Rhai source, the map back to the user's text, and
+/// the warnings found on the way.
+#[derive(Debug, Clone)]
+pub struct Translation {
+    pub rhai: String,
+    pub map: SourceMap,
+    pub warnings: Vec<Diagnostic>,
+}
+
+/// Lexes, parses and translates `source`. Any error-severity diagnostic
+/// makes it `Err` with every diagnostic found (warnings included).
+pub fn translate(source: &str) -> Result<Translation, Vec<Diagnostic>> {
+    let (ast, mut diags) = parse(source);
+    let globals = globals::analyse(&ast, source);
+    diags.extend(globals.warnings.iter().cloned());
+    diags.sort_by_key(|d| (d.span.start, d.span.end));
+    if diags.iter().any(Diagnostic::is_error) {
+        return Err(diags);
+    }
+    let (rhai, map) = emit(source, &ast, &globals);
+    Ok(Translation {
+        rhai,
+        map,
+        warnings: diags,
+    })
+}
+
+/// Emits the Rhai for an already parsed script (errors or not: it never
+/// panics, but the output of an erroneous tree is not meant to run).
+pub fn emit(source: &str, ast: &Ast, globals: &Globals) -> (String, SourceMap) {
+    let all = lex(source).tokens;
+    let mut e = Emitter {
+        src: source,
+        all,
+        next_tok: 0,
+        out: String::with_capacity(source.len() * 2),
+        cursor: 0,
+        map: SourceMap::default(),
+        globals,
+        last_code: None,
+    };
+    e.items(&ast.items);
+    e.gap(source.len());
+    let mut map = e.map;
+    map.finish(&e.out);
+    (e.out, map)
+}
+
+struct Emitter<'s, 'g> {
+    src: &'s str,
+    /// Every token of the source, comments included, for copying gaps.
+    all: Vec<Tok>,
+    next_tok: usize,
+    out: String,
+    /// Bytes of the source before this have been emitted or dropped.
+    cursor: usize,
+    map: SourceMap,
+    globals: &'g Globals,
+    /// The last char of emitted code (not of copied trivia).
+    last_code: Option<char>,
+}
+
+impl Emitter<'_, '_> {
+    /// Copies the source from the cursor to `to` (a token start): whitespace
+    /// and comments verbatim, other tokens reduced to their newlines.
+    fn gap(&mut self, to: usize) {
+        if to <= self.cursor {
+            return;
+        }
+        while self.next_tok < self.all.len() && self.all[self.next_tok].span.end <= self.cursor {
+            self.next_tok += 1;
+        }
+        let mut at = self.cursor;
+        while at < to {
+            let tok = self
+                .all
+                .get(self.next_tok)
+                .copied()
+                .filter(|t| t.span.start < to);
+            let (ws_end, tok) = match tok {
+                Some(t) if t.span.start >= at => (t.span.start, Some(t)),
+                Some(t) => (at, Some(t)), // a token already partly emitted
+                None => (to, None),
+            };
+            self.out.push_str(&self.src[at..ws_end]);
+            at = ws_end;
+            if let Some(t) = tok {
+                let end = t.span.end.min(to);
+                let text = &self.src[at.max(t.span.start)..end];
+                if t.is_trivia() {
+                    self.out.push_str(text);
+                } else {
+                    for _ in text.matches('\n') {
+                        self.out.push('\n');
+                    }
+                }
+                at = end;
+                if t.span.end <= to {
+                    self.next_tok += 1;
+                }
+            }
+        }
+        self.cursor = to;
+    }
+
+    /// Generated text standing for user span `user`.
+    fn put(&mut self, text: &str, user: Span) {
+        let start = self.out.len();
+        self.out.push_str(text);
+        self.map.add_entry(Span::new(start, self.out.len()), user);
+        if let Some(c) = text.trim_end().chars().last() {
+            self.last_code = Some(c);
+        }
+    }
+
+    /// Drops the source up to `to`, keeping only its newlines (so lines stay
+    /// where they were; a dropped line comment cannot swallow generated code).
+    fn skip(&mut self, to: usize) {
+        if to <= self.cursor {
+            return;
+        }
+        for _ in self.src[self.cursor..to].matches('\n') {
+            self.out.push('\n');
+        }
+        self.cursor = to;
+    }
+
+    /// A source token, verbatim.
+    fn tok(&mut self, t: Tok) {
+        self.gap(t.span.start);
+        let text = t.text(self.src);
+        if t.kind == TokKind::Keyword
+            && text == "let"
+            && self.globals.make_const.contains(&t.span.start)
+        {
+            self.put("const", t.span);
+        } else if t.kind == TokKind::Ident && self.globals.global_refs.contains(&t.span.start) {
+            self.put(&format!("global::{text}"), t.span);
+        } else {
+            self.put(text, t.span);
+        }
+        self.cursor = self.cursor.max(t.span.end);
+    }
+
+    /// Consumes the user span `span` as generated `text`.
+    fn replace(&mut self, span: Span, text: &str) {
+        self.gap(span.start);
+        self.put(text, span);
+        self.skip(span.end);
+    }
+
+    fn items(&mut self, items: &[Item]) {
+        for item in items {
+            match item {
+                Item::Code(c) => self.code(c),
+                Item::Motion(m) => self.motion(m),
+            }
+        }
+    }
+
+    fn code(&mut self, c: &Code) {
+        for p in &c.pieces {
+            self.piece(p);
+        }
+    }
+
+    fn piece(&mut self, p: &Piece) {
+        match p {
+            Piece::Tok(t) => self.tok(*t),
+            Piece::Quantity(q) => {
+                let number = q.number.text(self.src).trim();
+                let number = if number.contains(['.', 'e', 'E']) {
+                    number.to_string()
+                } else {
+                    format!("{number}.0")
+                };
+                let minus = if q.minus.is_some() { "-" } else { "" };
+                let unit = q.unit.text(self.src);
+                let text = format!("__q({minus}{number}, {})", rhai_string(unit));
+                self.replace(q.span, &text);
+            }
+            Piece::Point(pt) => {
+                self.replace(pt.open.span, "__pt(");
+                for (i, c) in pt.coords.iter().enumerate() {
+                    self.code(c);
+                    if let Some(comma) = pt.commas.get(i) {
+                        self.tok(*comma);
+                    }
+                }
+                match pt.close {
+                    Some(t) => self.tok(t),
+                    None => self.put(")", Span::at(pt.span.end)),
+                }
+            }
+            Piece::Parens(g) | Piece::Brackets(g) => {
+                self.tok(g.open);
+                self.code(&g.body);
+                if let Some(t) = g.close {
+                    self.tok(t);
+                }
+            }
+            Piece::Block(g) => {
+                self.tok(g.open);
+                self.items(&g.body);
+                if let Some(t) = g.close {
+                    self.tok(t);
+                }
+            }
+        }
+    }
+
+    /// Ends a generated statement: the user's `;` if written, else one of ours.
+    fn semi(&mut self, semi: Option<Tok>, at: Span) {
+        match semi {
+            Some(t) => self.tok(t),
+            None => self.put(";", Span::at(at.end)),
+        }
+    }
+
+    fn motion(&mut self, m: &Motion) {
+        let id = self.map.add_span(m.span);
+        let span = m.span;
+        match &m.kind {
+            MotionKind::Settings(b) => self.settings(b, id, span),
+            MotionKind::Path(p) => {
+                let kw = if self.globals.make_const.contains(&span.start) {
+                    "const"
+                } else {
+                    "let"
+                };
+                let head = format!(
+                    "let __path = __path_new({id}, {});",
+                    rhai_string(&p.name.text)
+                );
+                self.replace(Span::new(span.start, p.open.span.end), &head);
+                self.items(&p.body);
+                let close = p.close.map_or(Span::at(span.end), |t| t.span);
+                self.gap(close.start);
+                let sep = if matches!(self.last_code, Some(';' | '}' | '{')) {
+                    ""
+                } else {
+                    "; "
+                };
+                self.put(
+                    &format!("{sep}{kw} {} = __path.__finish({id});", p.name.text),
+                    close,
+                );
+                self.skip(span.end);
+            }
+            MotionKind::From(p) => {
+                self.call_head(span, &format!("__path.__from({id}, "), p);
+                self.code(p);
+                self.put(")", span);
+                self.semi(m.semi, span);
+            }
+            MotionKind::Line { to, profile: None } => {
+                self.call_head(span, &format!("__path.__line({id}, "), to);
+                self.code(to);
+                self.put(")", span);
+                self.semi(m.semi, span);
+            }
+            MotionKind::Line {
+                to,
+                profile: Some(profile),
+            } => {
+                let head = format!("__move({id}, __segment_path({id}, \"line\", ");
+                self.call_head(span, &head, to);
+                self.code(to);
+                self.put(")", span);
+                self.profile(profile, span);
+                self.semi(m.semi, span);
+            }
+            MotionKind::Arc { to, shape } => {
+                let func = match shape {
+                    ArcShape::Radius { .. } => "__arc_radius",
+                    ArcShape::Center { .. } => "__arc_center",
+                    ArcShape::Via(_) => "__arc_via",
+                };
+                self.call_head(span, &format!("__path.{func}({id}, "), to);
+                self.code(to);
+                match shape {
+                    ArcShape::Radius { radius: c, dir } | ArcShape::Center { center: c, dir } => {
+                        self.put(", ", span);
+                        self.skip(c.span.start);
+                        self.code(c);
+                        self.put(&format!(", {}", rhai_string(&dir.text)), dir.span);
+                        self.skip(dir.span.end);
+                    }
+                    ArcShape::Via(c) => {
+                        self.put(", ", span);
+                        self.skip(c.span.start);
+                        self.code(c);
+                    }
+                }
+                self.put(")", span);
+                self.semi(m.semi, span);
+            }
+            MotionKind::Move { target, profile } => {
+                self.call_head(span, &format!("__move({id}, "), target);
+                self.code(target);
+                self.profile(profile, span);
+                self.semi(m.semi, span);
+            }
+            MotionKind::Goto(c) | MotionKind::Wait(c) => {
+                let f = if matches!(m.kind, MotionKind::Goto(_)) {
+                    "__goto"
+                } else {
+                    "__wait"
+                };
+                self.call_head(span, &format!("{f}({id}, "), c);
+                self.code(c);
+                self.put(")", span);
+                self.semi(m.semi, span);
+            }
+            MotionKind::Home => {
+                self.replace(
+                    Span::new(span.start, span.start + 4),
+                    &format!("__home({id})"),
+                );
+                self.semi(m.semi, span);
+            }
+        }
+    }
+
+    /// `HEAD` in place of the statement's keywords, up to its first expression.
+    fn call_head(&mut self, span: Span, head: &str, first: &Code) {
+        self.gap(span.start);
+        self.put(head, span);
+        self.skip(first.span.start.max(span.start));
+    }
+
+    /// `, "PROFILE", ARG, CLAMP)`
+    fn profile(&mut self, p: &Profile, stmt: Span) {
+        self.put(&format!(", {}, ", rhai_string(&p.name.text)), p.name.span);
+        self.skip(p.name.span.end);
+        match &p.arg {
+            ProfileArg::None => self.put("()", p.name.span),
+            ProfileArg::Max(s) => self.replace(*s, "\"max\""),
+            ProfileArg::Expr(c) => {
+                self.skip(c.span.start);
+                self.code(c);
+            }
+        }
+        let clamp = if p.clamp.is_some() { "true" } else { "false" };
+        self.put(&format!(", {clamp})"), p.clamp.unwrap_or(stmt));
+        if let Some(c) = p.clamp {
+            self.skip(c.end);
+        }
+    }
+
+    fn settings(&mut self, b: &SettingsBlock, id: usize, span: Span) {
+        let spec = BLOCKS.iter().find(|s| s.keyword == b.keyword.text);
+        let Some(spec) = spec else { return };
+        let head = format!("{}({id}, {});", spec.open_call, rhai_string(&b.name.text));
+        self.replace(Span::new(span.start, b.open.span.end), &head);
+        for s in &b.settings {
+            let sid = self.map.add_span(s.span);
+            let head = match &s.group {
+                None => format!("{}({sid}, {}, ", spec.set_call, rhai_string(&s.key)),
+                Some((g, index)) => {
+                    let call = spec.group(&g.text).map_or("__set", |g| g.call);
+                    format!(
+                        "{call}({sid}, {}, {}, ",
+                        index.text(self.src),
+                        rhai_string(&s.key)
+                    )
+                }
+            };
+            self.gap(s.name.span.start);
+            self.put(&head, s.name.span);
+            match &s.value {
+                SettingValue::Expr(c) => {
+                    self.skip(c.span.start);
+                    self.code(c);
+                }
+                SettingValue::Word(w) => {
+                    self.skip(w.span.start);
+                    self.put(&rhai_string(&w.text), w.span);
+                    self.skip(w.span.end);
+                }
+                SettingValue::Flag => {
+                    self.skip(s.name.span.end);
+                    self.put("true", s.name.span);
+                }
+            }
+            self.put(")", s.span);
+            self.semi(s.semi, s.span);
+        }
+        if let Some(close) = b.close {
+            self.skip(close.span.end);
+        }
+        self.skip(span.end);
+    }
+}
+
+/// A Rhai string literal for `text`.
+fn rhai_string(text: &str) -> String {
+    let mut s = String::with_capacity(text.len() + 2);
+    s.push('"');
+    for c in text.chars() {
+        match c {
+            '"' => s.push_str("\\\""),
+            '\\' => s.push_str("\\\\"),
+            '\n' => s.push_str("\\n"),
+            c => s.push(c),
+        }
+    }
+    s.push('"');
+    s
+}

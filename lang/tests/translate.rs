@@ -1,0 +1,129 @@
+//! Translation snapshots of the DESIGN §2 examples (and a few more), checked
+//! against `tests/expected/NAME.rhai`; `BLESS=1 cargo test` rewrites them.
+//! Every translation must also compile as Rhai.
+
+use std::path::{Path, PathBuf};
+
+fn cases() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "pmo"))
+        .collect();
+    v.sort();
+    v
+}
+
+fn compile(rhai: &str) -> Result<(), String> {
+    rhai::Engine::new_raw()
+        .compile(rhai)
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+}
+
+#[test]
+fn snapshots() {
+    let bless = std::env::var_os("BLESS").is_some();
+    let mut failures = Vec::new();
+    for case in cases() {
+        let source = std::fs::read_to_string(&case).unwrap();
+        let t = pmo_lang::translate(&source).unwrap_or_else(|d| {
+            panic!(
+                "{}: {}",
+                case.display(),
+                pmo_lang::render::render(&d, "case", &source, false)
+            )
+        });
+        let name = case.file_stem().unwrap().to_str().unwrap().to_string();
+        let expected_path = case
+            .parent()
+            .unwrap()
+            .parent()
+            .unwrap()
+            .join("expected")
+            .join(format!("{name}.rhai"));
+        if bless {
+            std::fs::write(&expected_path, &t.rhai).unwrap();
+        } else {
+            let expected = std::fs::read_to_string(&expected_path).unwrap_or_default();
+            if expected != t.rhai {
+                failures.push(format!("{name}: translation differs:\n{}", t.rhai));
+            }
+        }
+        if let Err(e) = compile(&t.rhai) {
+            failures.push(format!(
+                "{name}: generated Rhai does not compile: {e}\n{}",
+                t.rhai
+            ));
+        }
+        // plain tokens stay on their source line
+        assert_eq!(
+            t.rhai.lines().count(),
+            source.lines().count(),
+            "{name}: line count changed"
+        );
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn source_map_points_back_at_user_tokens() {
+    let source = "let a = 1;\nmove weld cruise;\nlet b = foo(300 mm);\n";
+    let t = pmo_lang::translate(source).unwrap();
+    // the generated line 3 is `let b = foo(__q(300.0, "mm"));`
+    let line3 = t.rhai.lines().nth(2).unwrap();
+    let col = line3.find("foo").unwrap() + 1;
+    let span = t.map.user_span(3, col).unwrap();
+    assert_eq!(span.text(source), "foo");
+    let col = line3.find("__q").unwrap() + 1;
+    assert_eq!(t.map.user_span(3, col).unwrap().text(source), "300 mm");
+    // the move statement's span id
+    assert_eq!(t.map.span(0).unwrap().text(source), "move weld cruise");
+    let col = t.rhai.lines().nth(1).unwrap().find("__move").unwrap() + 1;
+    assert_eq!(
+        t.map.user_span(2, col).unwrap().text(source),
+        "move weld cruise"
+    );
+}
+
+#[test]
+fn rhai_error_positions_map_back() {
+    // a plain-code syntax error that lang leaves to Rhai
+    let source = "let pitch = 8 mm;\nlet x = pitch + ;\n";
+    let t = pmo_lang::translate(source).unwrap();
+    let err = rhai::Engine::new_raw().compile(&t.rhai).unwrap_err();
+    let pos = err.1;
+    let span = t
+        .map
+        .user_span(pos.line().unwrap(), pos.position().unwrap())
+        .unwrap();
+    assert_eq!(pmo_lang::line_col(source, span.start).0, 2);
+}
+
+#[test]
+fn outer_let_read_by_a_function_becomes_a_global_constant() {
+    let source = "let pitch = 8;\nfn f(n) { n * pitch }\nlet y = f(2);\n";
+    let t = pmo_lang::translate(source).unwrap();
+    assert!(t.rhai.starts_with("const pitch = 8;"), "{}", t.rhai);
+    assert!(t.rhai.contains("n * global::pitch"), "{}", t.rhai);
+    let engine = rhai::Engine::new();
+    let v: i64 = engine.eval(&format!("{}\ny", t.rhai)).unwrap();
+    assert_eq!(v, 16);
+}
+
+#[test]
+fn reassigned_outer_let_read_by_a_function_is_a_warning() {
+    let source = "let pitch = 8;\npitch = 9;\nfn f(n) { n * pitch }\n";
+    let t = pmo_lang::translate(source).unwrap();
+    assert_eq!(t.warnings.len(), 1);
+    assert_eq!(t.warnings[0].code, "E0403");
+    assert!(t.rhai.starts_with("let pitch"));
+}
+
+#[test]
+fn empty_file_is_valid() {
+    let t = pmo_lang::translate("").unwrap();
+    assert_eq!(t.rhai, "");
+    assert!(t.map.spans.is_empty());
+}
