@@ -92,7 +92,7 @@ codes! {
         help "end the statement with `;`";
     PROFILE_IN_PATH = "E0206" "profile-in-path" Error,
         "a segment inside a `path` takes no velocity profile",
-        help "build the path first, then move along it: `move NAME {0};`";
+        help "build the path first, then move along it with a profile: `move NAME {0} …;`";
     SEGMENT_OUTSIDE_PATH = "E0207" "segment-outside-path" Error,
         "`{0}` is only allowed inside a `path` block",
         help "write it inside `path NAME {{ from P; ... }}`; at the top level only `line to P PROFILE;` moves directly";

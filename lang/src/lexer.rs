@@ -259,10 +259,11 @@ fn fold_unit(source: &str, raws: &[Raw], n: usize, diags: &mut Vec<Diagnostic>) 
             None => "known units include mm, m, deg, rad, s, ms, mm/s, rad/s, rad/s^2, kg, J, Nm"
                 .to_string(),
         };
-        diags.push(
-            Diagnostic::new(&codes::UNKNOWN_UNIT, name_span, &[name, &help])
-                .with_label(num.span, "this number's unit"),
-        );
+        diags.push(Diagnostic::new(
+            &codes::UNKNOWN_UNIT,
+            name_span,
+            &[name, &help],
+        ));
         return Some(next);
     }
     // attached `/unit`, `*unit`, `·unit` with known unit names

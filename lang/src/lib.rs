@@ -19,4 +19,7 @@ pub mod translate;
 pub use parser::parse;
 pub use source_map::SourceMap;
 pub use translate::{Translation, translate};
+pub mod highlight;
 pub mod render;
+
+pub use highlight::{TokenClass, highlight};

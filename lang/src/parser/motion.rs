@@ -13,6 +13,42 @@ use crate::token::{Tok, TokKind};
 /// The velocity profiles a `move` takes.
 pub const PROFILES: &[&str] = &["cruise", "time_optimal", "constant_energy", "speed"];
 
+/// The first depth-0 piece of `code` that starts an operand right after
+/// another operand ended.
+pub(crate) fn first_adjacent(code: &Code) -> Option<Span> {
+    let mut prev_operand = false;
+    for piece in &code.pieces {
+        let (starts, span) = match piece {
+            Piece::Tok(t) => (
+                matches!(
+                    t.kind,
+                    TokKind::Ident
+                        | TokKind::Int
+                        | TokKind::RadixInt
+                        | TokKind::Float
+                        | TokKind::Quantity
+                        | TokKind::Str
+                        | TokKind::Template
+                        | TokKind::Char
+                ),
+                t.span,
+            ),
+            Piece::Quantity(q) => (q.minus.is_none(), q.span),
+            Piece::Point(p) => (true, p.span),
+            _ => (false, Span::default()),
+        };
+        if prev_operand && starts {
+            return Some(span);
+        }
+        prev_operand = match piece {
+            Piece::Tok(t) => t.kind.ends_operand(),
+            Piece::Block(_) => false,
+            _ => true,
+        };
+    }
+    None
+}
+
 /// Which statement a word at a statement start begins.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Shape {
@@ -210,7 +246,28 @@ impl<'s> Parser<'s> {
             );
             return Err(());
         }
+        if !matches!(self.text(kw), "move" | "to" | "radius" | "center") {
+            self.no_adjacent_operands(&code, kw)?;
+        }
         Ok(code)
+    }
+
+    /// Two operands side by side (`wait 5 ms wait 6 ms`) are never Rhai:
+    /// almost always a `;` is missing between two statements.
+    pub(crate) fn no_adjacent_operands(&mut self, code: &Code, kw: Tok) -> Result<(), ()> {
+        if let Some(span) = first_adjacent(code) {
+            let what = self.text(kw).to_string();
+            let found = format!(
+                "`{}`",
+                span.text(self.source).chars().take(24).collect::<String>()
+            );
+            self.error(
+                Diagnostic::new(&codes::MISSING_SEMICOLON, span, &[&what, &found])
+                    .with_label(kw.span, "this statement"),
+            );
+            return Err(());
+        }
+        Ok(())
     }
 
     fn name(&mut self) -> Name {
@@ -284,6 +341,17 @@ impl<'s> Parser<'s> {
             "for example `arc to (666.5 mm, 225 mm) radius 250 mm cw;`",
             &|p| p.at_any_word(SHAPE_WORDS) || p.at_any_word(PROFILES),
         )?;
+        if let Some(span) = first_adjacent(&to) {
+            let found = format!("`{}`", span.text(self.source));
+            let word = span.text(self.source).to_string();
+            let mut d = Diagnostic::new(&codes::ARC_KIND, span, &[&found])
+                .with_label(kw.span, "in this arc");
+            if let Some(s) = suggest::did_you_mean(&word, &["radius", "center", "via"]) {
+                d = d.with_help(format!("did you mean `{s}`?"));
+            }
+            self.error(d);
+            return Err(());
+        }
         let shape = if self.at_word("radius") || self.at_word("center") {
             let word = self.bump();
             let is_radius = self.text(word) == "radius";
@@ -298,6 +366,16 @@ impl<'s> Parser<'s> {
             let value = self.required(ctx, word, what, help, &|p| {
                 p.at_any_word(&["cw", "ccw"]) || p.at_any_word(PROFILES)
             })?;
+            if let Some(span) = first_adjacent(&value) {
+                let word = span.text(self.source).to_string();
+                let mut d = Diagnostic::new(&codes::ARC_DIRECTION, span, &[&format!("`{word}`")])
+                    .with_label(kw.span, "in this arc");
+                if let Some(s) = suggest::did_you_mean(&word, &["cw", "ccw"]) {
+                    d = d.with_help(format!("did you mean `{s}`?"));
+                }
+                self.error(d);
+                return Err(());
+            }
             let dir = self.direction()?;
             if is_radius {
                 ArcShape::Radius { radius: value, dir }

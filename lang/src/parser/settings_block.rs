@@ -253,6 +253,10 @@ impl<'s> Parser<'s> {
             self.recover();
             return Err(());
         }
+        if self.no_adjacent_operands(&code, n).is_err() {
+            self.recover();
+            return Err(());
+        }
         Ok(SettingValue::Expr(code))
     }
 
