@@ -57,7 +57,11 @@ pub fn highlight(source: &str) -> Vec<(Span, TokenClass)> {
             }
             TokKind::Int | TokKind::RadixInt | TokKind::Float => TokenClass::Number,
             TokKind::Quantity => {
-                out.push((Span::new(t.span.start, t.unit.start), TokenClass::Quantity));
+                let number = source[t.span.start..t.unit.start].trim_end();
+                out.push((
+                    Span::new(t.span.start, t.span.start + number.len()),
+                    TokenClass::Quantity,
+                ));
                 out.push((t.unit, TokenClass::Unit));
                 statement_start = false;
                 continue;
