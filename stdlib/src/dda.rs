@@ -1,1 +1,131 @@
-//! (being written)
+//! The card's DDA clock and the sampling of a planned move at its cycles,
+//! eqs (27)–(28).
+
+use crate::joint_path::JointPath;
+use crate::profile::Timing;
+use crate::pulses::PulseError;
+use serde::Serialize;
+
+/// The PCL-832's DDA time base: the cycle is a whole number of these.
+pub const PCL832_TICK: f64 = 0.511875e-3;
+/// Largest pulse magnitude the PCL-832 takes in one cycle (12 bits).
+pub const PCL832_MAX_PULSES: u32 = 4095;
+/// The DDA time register is one word.
+const MAX_DIVISOR: u32 = u16::MAX as u32;
+
+/// The DDA period the card really runs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DdaClock {
+    pub tick: f64,
+    pub requested: f64,
+    /// The DDA time word: `period = divisor × tick`.
+    pub divisor: u32,
+    pub period: f64,
+}
+
+impl DdaClock {
+    /// The nearest period the card can do to `requested` (15 ms → 29 ticks = 14.844 ms).
+    pub fn new(tick: f64, requested: f64) -> Result<Self, PulseError> {
+        let bad = || PulseError::BadPeriod {
+            requested,
+            tick,
+            min: tick,
+            max: tick * f64::from(MAX_DIVISOR),
+        };
+        if !(tick.is_finite() && tick > 0.0 && requested.is_finite() && requested > 0.0) {
+            return Err(bad());
+        }
+        let ticks = (requested / tick).round();
+        if ticks < 1.0 || ticks > f64::from(MAX_DIVISOR) {
+            return Err(bad());
+        }
+        let divisor = ticks as u32;
+        Ok(DdaClock {
+            tick,
+            requested,
+            divisor,
+            period: f64::from(divisor) * tick,
+        })
+    }
+}
+
+/// Number of DDA cycles for a move of `duration` seconds: the smallest N with
+/// N·T ≥ duration (eq (27) truncates and so ends short of the last point).
+pub fn cycles_for(duration: f64, period: f64) -> u64 {
+    if duration <= 0.0 {
+        return 0;
+    }
+    // The 1e-9 keeps a duration of exactly N periods at N despite rounding.
+    (duration / period - 1e-9).ceil().max(1.0) as u64
+}
+
+/// The planned state at the end of every DDA cycle of a move.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CycleSamples {
+    /// θ1–θ3 at the end of cycles 1..=N; the last is exactly the path's end.
+    pub q: Vec<[f64; 3]>,
+    /// Path parameter at the same instants.
+    pub lambda: Vec<f64>,
+}
+
+/// Samples `path` under `timing` at j·T, j = 1..=N (eq 28, linear interpolation).
+///
+/// The time law is stretched by N·T/t ≥ 1 so that cycle N lands exactly on the
+/// end: that lowers every velocity by the same factor and every acceleration
+/// by its square, so no limit the plan respected can be broken by it.
+pub fn sample(path: &JointPath, timing: &Timing, period: f64) -> CycleSamples {
+    let duration = timing.duration();
+    let n = cycles_for(duration, period);
+    let mut out = CycleSamples {
+        q: Vec::with_capacity(n as usize),
+        lambda: Vec::with_capacity(n as usize),
+    };
+    let mut k = 0;
+    let intervals = &timing.intervals;
+    for j in 1..=n {
+        if j == n {
+            out.q
+                .push(*path.q.last().expect("a planned path has samples"));
+            out.lambda.push(path.length());
+            break;
+        }
+        let t = duration * j as f64 / n as f64;
+        while k + 1 < intervals.len() && intervals[k].t_start + intervals[k].duration < t {
+            k += 1;
+        }
+        let iv = &intervals[k];
+        let f = iv.fraction_at(t - iv.t_start);
+        let (a, b) = (path.q[k], path.q[k + 1]);
+        out.q.push([0, 1, 2].map(|m| a[m] + f * (b[m] - a[m])));
+        out.lambda
+            .push(path.lambda[k] + f * path.interval_length(k));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fifteen_ms_is_29_ticks() {
+        let c = DdaClock::new(PCL832_TICK, 15e-3).unwrap();
+        assert_eq!(c.divisor, 29);
+        assert!((c.period - 14.844375e-3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn impossible_periods_are_errors() {
+        assert!(DdaClock::new(PCL832_TICK, 0.0).is_err());
+        assert!(DdaClock::new(PCL832_TICK, 0.1e-3).is_err());
+        assert!(DdaClock::new(PCL832_TICK, 100.0).is_err());
+        assert!(DdaClock::new(PCL832_TICK, f64::NAN).is_err());
+    }
+
+    #[test]
+    fn whole_periods_are_not_rounded_up() {
+        assert_eq!(cycles_for(3.0 * 0.015, 0.015), 3);
+        assert_eq!(cycles_for(3.0001 * 0.015, 0.015), 4);
+        assert_eq!(cycles_for(0.0, 0.015), 0);
+    }
+}

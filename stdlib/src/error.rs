@@ -48,11 +48,22 @@ impl Located {
     }
 }
 
-impl<E: Into<MotionError>> From<E> for Located {
-    fn from(error: E) -> Self {
-        Located {
-            error: error.into(),
-            at: None,
+/// `?` on any error of the motion core gives an unlocated [`Located`].
+macro_rules! unlocated_from {
+    ($($t:ty),*) => {$(
+        impl From<$t> for Located {
+            fn from(error: $t) -> Self {
+                Located { error: error.into(), at: None }
+            }
         }
-    }
+    )*};
 }
+
+unlocated_from!(
+    MotionError,
+    crate::units::UnitError,
+    crate::geometry::GeometryError,
+    crate::kinematics::KinematicsError,
+    crate::profile::ProfileError,
+    crate::pulses::PulseError
+);

@@ -1,1 +1,152 @@
-//! (being written)
+//! A path sampled in joint space: the inverse kinematics of every sample.
+//!
+//! The planners work on this, never on the geometry: between two samples the
+//! joints are interpolated linearly, so the slope on an interval is exactly
+//! Δθ/Δλ, the quantity of the paper's eq (24).
+
+use crate::error::Located;
+use crate::geometry::{Path, Point};
+use crate::kinematics::{ElbowSide, KinematicsError};
+use crate::robot::{Choice, Robot, Workspace};
+
+/// Joint angles θ1–θ3 at samples along a path.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct JointPath {
+    /// Arc length of each sample, metres, strictly increasing from 0.
+    pub lambda: Vec<f64>,
+    /// θ1–θ3 at each sample, radians.
+    pub q: Vec<[f64; 3]>,
+    /// Segment each sample lies on.
+    pub segment: Vec<usize>,
+    /// Samples at a corner of the path (a tangent break): the joint path has
+    /// a kink there, which an acceleration-limited motion can only pass at rest.
+    pub corners: Vec<usize>,
+}
+
+impl JointPath {
+    /// Number of intervals between samples.
+    pub fn intervals(&self) -> usize {
+        self.lambda.len().saturating_sub(1)
+    }
+
+    /// Length of interval `k`, metres.
+    pub fn interval_length(&self, k: usize) -> f64 {
+        self.lambda[k + 1] - self.lambda[k]
+    }
+
+    /// Joint motion over interval `k`, radians.
+    pub fn delta(&self, k: usize) -> [f64; 3] {
+        let (a, b) = (self.q[k], self.q[k + 1]);
+        [b[0] - a[0], b[1] - a[1], b[2] - a[2]]
+    }
+
+    /// dθ/dλ on interval `k`, rad/m.
+    pub fn slope(&self, k: usize) -> [f64; 3] {
+        let d = self.delta(k);
+        let l = self.interval_length(k);
+        [d[0] / l, d[1] / l, d[2] / l]
+    }
+
+    /// dθ/dλ and d²θ/dλ² at sample `i`, from the slopes of the neighbouring
+    /// intervals (second-order accurate on a non-uniform grid; one-sided at the
+    /// ends, where the second derivative is that of the nearest inner sample).
+    pub fn derivatives_at(&self, i: usize) -> ([f64; 3], [f64; 3]) {
+        let n = self.intervals();
+        if n == 0 {
+            return ([0.0; 3], [0.0; 3]);
+        }
+        if n == 1 {
+            return (self.slope(0), [0.0; 3]);
+        }
+        let inner = i.clamp(1, n - 1);
+        let (h0, h1) = (self.interval_length(inner - 1), self.interval_length(inner));
+        let (s0, s1) = (self.slope(inner - 1), self.slope(inner));
+        let mut first = [0.0; 3];
+        let mut second = [0.0; 3];
+        for j in 0..3 {
+            second[j] = 2.0 * (s1[j] - s0[j]) / (h0 + h1);
+            first[j] = if i == 0 {
+                s0[j]
+            } else if i == n {
+                s1[j]
+            } else {
+                (h1 * s0[j] + h0 * s1[j]) / (h0 + h1)
+            };
+        }
+        (first, second)
+    }
+
+    /// Total path length, metres.
+    pub fn length(&self) -> f64 {
+        self.lambda.last().copied().unwrap_or(0.0)
+    }
+
+    /// Samples `path` at `robot.resolution` and solves the inverse kinematics
+    /// at every sample, starting the configuration choice from `start`.
+    pub fn sample(robot: &Robot, path: &Path, start: &[f64; 3]) -> Result<JointPath, Located> {
+        let mut points = Vec::new();
+        path.sample_points(robot.resolution, &mut points)
+            .map_err(Located::from)?;
+        let mut out = JointPath {
+            lambda: Vec::with_capacity(points.len()),
+            q: Vec::with_capacity(points.len()),
+            segment: Vec::with_capacity(points.len()),
+            corners: Vec::new(),
+        };
+        let mut previous = *start;
+        for &(lambda, point, segment) in &points {
+            let q = solve(robot, &point, &previous).map_err(|e| Located::at(e, segment, lambda))?;
+            out.lambda.push(lambda);
+            out.q.push(q);
+            out.segment.push(segment);
+            previous = q;
+        }
+        // Segment boundaries are samples exactly, so a corner's λ is found as is.
+        for corner in path.corners() {
+            if let Ok(i) = out.lambda.binary_search_by(|l| l.total_cmp(&corner.lambda)) {
+                out.corners.push(i);
+            } else {
+                let i = out.lambda.partition_point(|&l| l < corner.lambda);
+                out.corners.push(i.min(out.lambda.len() - 1));
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// Inverse kinematics of one point with the robot's configuration choice.
+pub fn solve(
+    robot: &Robot,
+    point: &Point,
+    previous: &[f64; 3],
+) -> Result<[f64; 3], KinematicsError> {
+    let kin = &robot.kinematics;
+    match (robot.workspace, robot.elbow) {
+        (Workspace::Plane, Choice::Fixed(side)) => kin.inverse_planar(point.y, point.z, side),
+        (Workspace::Space, _) => match robot.fixed_space_indicators() {
+            Some((arm, elbow)) => kin.inverse_position(point, arm, elbow),
+            None => kin.inverse_auto(point, previous).map(|(q, _, _)| q),
+        },
+        (Workspace::Plane, Choice::Auto) => {
+            // Both elbow sides keep θ1 = 90°: take the one nearest the previous
+            // sample among those inside the limits.
+            let up = kin.inverse_planar(point.y, point.z, ElbowSide::Up);
+            let down = kin.inverse_planar(point.y, point.z, ElbowSide::Down);
+            match (up, down) {
+                (Ok(a), Ok(b)) => Ok(if distance(&a, previous) <= distance(&b, previous) {
+                    a
+                } else {
+                    b
+                }),
+                (Ok(a), Err(_)) => Ok(a),
+                (Err(_), Ok(b)) => Ok(b),
+                (Err(e), Err(_)) => Err(e),
+            }
+        }
+    }
+}
+
+/// Largest joint difference (max-norm), radians.
+fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    (0..3).map(|j| (a[j] - b[j]).abs()).fold(0.0, f64::max)
+}

@@ -6,6 +6,7 @@
 //! [`joint_path`]) → a velocity profile ([`profile`]) → DDA sampling and pulse
 //! numbers ([`dda`], [`pulses`]) → a [`program::PulseProgram`].
 
+pub mod compiler;
 pub mod dda;
 pub mod dynamics;
 pub mod error;
@@ -15,6 +16,8 @@ pub mod kinematics;
 pub mod profile;
 pub mod program;
 pub mod pulses;
+pub mod reference;
+pub mod robot;
 pub mod units;
 
 pub use error::{Located, MotionError, PathLocation};

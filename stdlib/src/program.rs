@@ -215,8 +215,13 @@ impl PulseProgram {
 
     /// One row per DDA cycle: cycle, end time, pulses per axis, planned θ1–θ3 at the end of the cycle.
     pub fn to_csv(&self) -> String {
-        let mut out = String::from("cycle,t_s,pulses_1,pulses_2,pulses_3,theta1_rad,theta2_rad,theta3_rad\n");
-        for (j, (p, s)) in self.pulses().zip(self.trajectory.iter().skip(1)).enumerate() {
+        let mut out =
+            String::from("cycle,t_s,pulses_1,pulses_2,pulses_3,theta1_rad,theta2_rad,theta3_rad\n");
+        for (j, (p, s)) in self
+            .pulses()
+            .zip(self.trajectory.iter().skip(1))
+            .enumerate()
+        {
             let _ = writeln!(
                 out,
                 "{},{:.6},{},{},{},{:.9},{:.9},{:.9}",

@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""Compare pmo's time_optimal profile with toppra (Pham & Pham 2018) on the
+same joint paths and the same grid.
+
+Installs toppra into its own virtual environment (target/toppra-venv), asks
+`cargo run --example topp_paths` for the joint paths and pmo's durations, and
+runs toppra's TOPPRA with the same velocity and acceleration limits, the grid
+points being pmo's samples. On fine grids (step ≤ 0.5 mm, pmo's default
+resolution) it passes when every pmo duration is within 0.2 % of toppra's and
+not longer than it (1e-6 relative for rounding); coarser grids are printed for
+information, since the two discretise q'' differently (pmo: finite differences
+of exact inverse kinematics; toppra: a cubic spline through the same samples).
+
+Usage: python3 stdlib/scripts/toppra_compare.py [STEP_M ...]
+"""
+import json
+import os
+import subprocess
+import sys
+import venv
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+VENV = os.path.join(ROOT, "target", "toppra-venv")
+
+
+def ensure_toppra():
+    py = os.path.join(VENV, "bin", "python")
+    if not os.path.exists(py):
+        venv.create(VENV, with_pip=True)
+    check = subprocess.run([py, "-c", "import toppra"], capture_output=True)
+    if check.returncode != 0:
+        subprocess.run([py, "-m", "pip", "install", "-q", "toppra==0.6.10", "numpy", "scipy"], check=True)
+    return py
+
+
+def toppra_durations(py, cases):
+    code = r"""
+import json, sys
+import numpy as np
+import toppra as ta
+import toppra.algorithm as algo
+import toppra.constraint as constraint
+ta.setup_logging("WARNING")
+cases = json.load(sys.stdin)
+out = []
+for c in cases:
+    ss = np.array(c["lambda"]); qs = np.array(c["q"])
+    path = ta.SplineInterpolator(ss, qs)
+    v = np.array(c["vmax"]); a = np.array(c["amax"])
+    cons = [constraint.JointVelocityConstraint(np.stack([-v, v], axis=1)),
+            constraint.JointAccelerationConstraint(np.stack([-a, a], axis=1))]
+    inst = algo.TOPPRA(cons, path, gridpoints=ss, parametrizer="ParametrizeConstAccel")
+    res = inst.compute_parameterization(0, 0)
+    sd = np.maximum(res[1], 0.0)
+    t = float(np.sum(2.0 * np.diff(ss) / (sd[:-1] + sd[1:])))
+    out.append(t)
+print(json.dumps(out))
+"""
+    r = subprocess.run([py, "-c", code], input=json.dumps(cases), capture_output=True, text=True, check=True)
+    return json.loads(r.stdout)
+
+
+def main():
+    steps = sys.argv[1:] or ["0.002", "0.0005", "0.00025"]
+    py = ensure_toppra()
+    failed = False
+    print(f"{'path':6} {'step mm':>8} {'points':>7} {'pmo s':>10} {'toppra s':>10} {'pmo/toppra':>11}")
+    for step in steps:
+        r = subprocess.run(
+            ["cargo", "run", "-q", "--release", "-p", "pmo-stdlib", "--example", "topp_paths", "--", step],
+            cwd=ROOT, capture_output=True, text=True, check=True)
+        cases = json.loads(r.stdout)
+        theirs = toppra_durations(py, cases)
+        for c, t in zip(cases, theirs):
+            ratio = c["duration"] / t
+            fine = float(step) <= 0.0005 + 1e-12
+            ok = not fine or (abs(ratio - 1.0) <= 2e-3 and ratio <= 1.0 + 1e-6)
+            failed |= not ok
+            print(f"{c['name']:6} {float(step) * 1e3:8.2f} {len(c['lambda']):7d} {c['duration']:10.6f} {t:10.6f} {ratio:11.6f}{'' if ok else '  FAIL'}{'' if fine else '  (coarse: not checked)'}")
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()

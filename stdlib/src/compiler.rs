@@ -1,0 +1,253 @@
+//! From moves to a pulse program: the state a script's motion statements act on.
+//!
+//! A [`MotionCompiler`] holds where the robot is, the DDA clock and the pulse
+//! counts so far. Each move is planned, sampled at the DDA cycles and turned
+//! into pulses on copies of that state; only when all of it succeeded is it
+//! appended to the program, so a failed statement (at the REPL, say) leaves
+//! the compiler exactly as it was.
+
+use crate::dda::{self, CycleSamples, DdaClock};
+use crate::dynamics::Puma560Dynamics;
+use crate::error::Located;
+use crate::geometry::{Path, Point};
+use crate::joint_path::{self, JointPath};
+use crate::profile::{self, Profile, ProfileError, goto};
+use crate::program::{
+    AxisHeader, DominanceSwitch, Header, MoveRecord, ProfileKind, PulseProgram, TrajectorySample,
+};
+use crate::pulses::PulseEncoder;
+use crate::robot::Robot;
+
+/// The card settings a `card` block gives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CardSetup {
+    pub model: String,
+    /// DDA time base, seconds.
+    pub tick: f64,
+    /// The DDA period asked for, seconds.
+    pub requested_period: f64,
+    pub max_pulses_per_cycle: u32,
+    pub axes: Vec<AxisHeader>,
+}
+
+/// Distance between the robot's wrist centre and a path's start below which
+/// the move may begin there, metres.
+const START_TOLERANCE: f64 = 1e-5;
+
+/// Compiles moves, one at a time, into a [`PulseProgram`].
+pub struct MotionCompiler {
+    robot: Robot,
+    dynamics: Puma560Dynamics,
+    clock: DdaClock,
+    encoder: PulseEncoder,
+    program: PulseProgram,
+    q: [f64; 3],
+}
+
+/// A move, planned and sampled, not yet appended.
+struct Sampled {
+    kind: ProfileKind,
+    planned_duration: f64,
+    samples: CycleSamples,
+    on_path: bool,
+    switches: Vec<DominanceSwitch>,
+    /// (segment, λ) of each cycle for error locations, path moves only.
+    locate: Option<Vec<usize>>,
+}
+
+impl MotionCompiler {
+    pub fn new(robot: Robot, card: CardSetup) -> Result<Self, Located> {
+        let clock = DdaClock::new(card.tick, card.requested_period)?;
+        let encoder = PulseEncoder::new(&card.axes, robot.home, card.max_pulses_per_cycle)?;
+        let header = Header {
+            card: card.model,
+            tick_s: clock.tick,
+            requested_period_s: clock.requested,
+            period_s: clock.period,
+            divisor: clock.divisor,
+            max_pulses_per_cycle: card.max_pulses_per_cycle,
+            axes: card.axes,
+            source_hash: None,
+        };
+        let start = TrajectorySample {
+            t: 0.0,
+            q: robot.home,
+            lambda: None,
+        };
+        Ok(MotionCompiler {
+            q: robot.home,
+            program: PulseProgram::new(header, start),
+            robot,
+            dynamics: Puma560Dynamics::default(),
+            clock,
+            encoder,
+        })
+    }
+
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+    pub fn clock(&self) -> &DdaClock {
+        &self.clock
+    }
+    /// Joint angles θ1–θ3 where the robot is after the last move.
+    pub fn position(&self) -> [f64; 3] {
+        self.q
+    }
+    /// The wrist centre where the robot is after the last move.
+    pub fn wrist_centre(&self) -> Point {
+        self.robot.kinematics.wrist_centre(&self.q)
+    }
+    pub fn program(&self) -> &PulseProgram {
+        &self.program
+    }
+    pub fn finish(self) -> PulseProgram {
+        self.program
+    }
+
+    /// Moves along `path` with `profile`; the path must start where the robot is.
+    pub fn move_path(&mut self, path: &Path, profile: Profile<'_>) -> Result<&MoveRecord, Located> {
+        let here = self.wrist_centre();
+        let distance = (path.start() - here).norm();
+        if distance > START_TOLERANCE {
+            return Err(Located::at(
+                ProfileError::NotAtStart {
+                    robot: here.into(),
+                    start: path.start().into(),
+                    distance,
+                },
+                0,
+                0.0,
+            ));
+        }
+        let joints = JointPath::sample(&self.robot, path, &self.q)?;
+        let kind = profile.kind();
+        let planned = profile::plan(&joints, &self.robot, &self.dynamics, profile)?;
+        let samples = dda::sample(&joints, &planned.timing, self.clock.period);
+        let locate = samples.lambda.iter().map(|&l| path.locate(l).0).collect();
+        self.append(Sampled {
+            kind,
+            planned_duration: planned.timing.duration(),
+            samples,
+            on_path: true,
+            switches: planned.dominance_switches,
+            locate: Some(locate),
+        })
+    }
+
+    /// Joint-space move to the joint angles that put the wrist centre at `point`.
+    pub fn goto_point(&mut self, point: &Point) -> Result<&MoveRecord, Located> {
+        let q = joint_path::solve(&self.robot, point, &self.q).map_err(Located::from)?;
+        self.goto_joints(q)
+    }
+
+    /// Joint-space move to θ1–θ3 (synchronised trapezoid).
+    pub fn goto_joints(&mut self, target: [f64; 3]) -> Result<&MoveRecord, Located> {
+        self.robot
+            .kinematics
+            .check_limits(&target)
+            .map_err(Located::from)?;
+        let planned = goto::plan(self.q, target, &self.robot.limits)?;
+        let samples = dda::sample(&planned.path, &planned.timing, self.clock.period);
+        self.append(Sampled {
+            kind: ProfileKind::Goto,
+            planned_duration: planned.timing.duration(),
+            samples,
+            on_path: false,
+            switches: Vec::new(),
+            locate: None,
+        })
+    }
+
+    /// Holds the pose for `seconds` (whole DDA cycles, rounded to the nearest).
+    pub fn wait(&mut self, seconds: f64) -> Result<&MoveRecord, Located> {
+        if !(seconds.is_finite() && seconds >= 0.0) {
+            return Err(ProfileError::BadWait { seconds }.into());
+        }
+        let n = (seconds / self.clock.period).round() as usize;
+        let samples = CycleSamples {
+            q: vec![self.q; n],
+            lambda: vec![0.0; n],
+        };
+        self.append(Sampled {
+            kind: ProfileKind::Wait,
+            planned_duration: seconds,
+            samples,
+            on_path: false,
+            switches: Vec::new(),
+            locate: None,
+        })
+    }
+
+    fn append(&mut self, m: Sampled) -> Result<&MoveRecord, Located> {
+        let start_cycle = self.program.cycles();
+        let mut encoder = self.encoder.clone();
+        encoder.check_mapped(&self.q, &m.samples.q)?;
+        let before = encoder.counts();
+        let mut pulses = Vec::with_capacity(m.samples.q.len());
+        for (j, q) in m.samples.q.iter().enumerate() {
+            let cycle = start_cycle + j as u64 + 1;
+            let p = encoder.next(q, cycle).map_err(|e| match &m.locate {
+                Some(seg) => Located::at(e, seg[j], m.samples.lambda[j]),
+                None => Located::from(e),
+            })?;
+            pulses.push(p);
+        }
+        let after = encoder.counts();
+        let period = self.clock.period;
+        let (peak_v, peak_a) = peaks(&self.q, &m.samples.q, period);
+        let mut peak_pulses = [0u32; 3];
+        for p in &pulses {
+            for (m, v) in peak_pulses.iter_mut().zip(p) {
+                *m = (*m).max(v.unsigned_abs());
+            }
+        }
+        let cycles = pulses.len() as u64;
+        // Everything succeeded: commit.
+        let t0 = self.program.duration_s();
+        for (j, p) in pulses.into_iter().enumerate() {
+            self.program.push_cycle(p);
+            self.program.trajectory.push(TrajectorySample {
+                t: t0 + (j + 1) as f64 * period,
+                q: m.samples.q[j],
+                lambda: m.on_path.then(|| m.samples.lambda[j]),
+            });
+        }
+        if let Some(last) = m.samples.q.last() {
+            self.q = *last;
+        }
+        self.encoder = encoder;
+        self.program.moves.push(MoveRecord {
+            profile: m.kind,
+            start_cycle,
+            cycles,
+            planned_duration_s: m.planned_duration,
+            duration_s: cycles as f64 * period,
+            net_pulses: [0, 1, 2].map(|a| after[a] - before[a]),
+            peak_pulses_per_cycle: peak_pulses,
+            peak_joint_velocity: peak_v,
+            peak_joint_acceleration: peak_a,
+            dominance_switches: m.switches,
+        });
+        Ok(self.program.moves.last().expect("just pushed"))
+    }
+}
+
+/// Peak |θ̇| and |θ̈| per joint from the DDA samples by finite differences,
+/// counting the rest before and after the move.
+fn peaks(start: &[f64; 3], samples: &[[f64; 3]], period: f64) -> ([f64; 3], [f64; 3]) {
+    let mut v_peak = [0.0; 3];
+    let mut a_peak = [0.0; 3];
+    let mut prev_q = *start;
+    let mut prev_v = [0.0; 3];
+    for q in samples.iter().chain(samples.last()) {
+        for j in 0..3 {
+            let v = (q[j] - prev_q[j]) / period;
+            v_peak[j] = f64::max(v_peak[j], v.abs());
+            a_peak[j] = f64::max(a_peak[j], ((v - prev_v[j]) / period).abs());
+            prev_v[j] = v;
+        }
+        prev_q = *q;
+    }
+    (v_peak, a_peak)
+}
