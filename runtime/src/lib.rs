@@ -2,5 +2,6 @@
 
 pub mod card;
 pub mod driver;
+pub mod engine;
 pub mod exec;
 pub mod sim;

@@ -1,0 +1,297 @@
+//! The error a `__` function raises: a code of lang's one table
+//! ([`pmo_lang::codes`]) with its arguments, and the span id of the statement
+//! (or path segment) that caused it.
+//!
+//! It travels through Rhai as the value of an `ErrorRuntime`, so a script's
+//! `try`/`catch` sees it like any thrown value, and [`ScriptError::from_rhai`]
+//! finds it again under Rhai's call-stack wrappers.
+
+use pmo_lang::codes::{self, ErrorCode};
+use pmo_stdlib::error::{Located, MotionError};
+use pmo_stdlib::geometry::GeometryError;
+use pmo_stdlib::kinematics::KinematicsError;
+use pmo_stdlib::profile::ProfileError;
+use pmo_stdlib::pulses::PulseError;
+use pmo_stdlib::units::UnitError;
+use rhai::{Dynamic, EvalAltResult, Position};
+
+/// A failure of a pmo function, pointing at its statement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScriptError {
+    pub code: &'static ErrorCode,
+    pub args: Vec<String>,
+    /// Index into lang's source map; `None` if unknown.
+    pub span_id: Option<usize>,
+    /// Replaces the table's help when set.
+    pub help: Option<String>,
+}
+
+/// What every registered function returns.
+pub type Res<T> = Result<T, Box<EvalAltResult>>;
+
+fn mm(v: f64) -> String {
+    format!("{:.3} mm", v * 1e3)
+}
+
+fn point_mm(p: &[f64; 3]) -> String {
+    format!(
+        "({:.3} mm, {:.3} mm, {:.3} mm)",
+        p[0] * 1e3,
+        p[1] * 1e3,
+        p[2] * 1e3
+    )
+}
+
+impl ScriptError {
+    pub fn new(code: &'static ErrorCode, args: &[&str]) -> Self {
+        ScriptError {
+            code,
+            args: args.iter().map(|s| s.to_string()).collect(),
+            span_id: None,
+            help: None,
+        }
+    }
+
+    /// A whole-sentence error under `code` (one whose template is `{0}`-led).
+    pub fn say(code: &'static ErrorCode, message: impl Into<String>) -> Self {
+        ScriptError {
+            code,
+            args: vec![message.into()],
+            span_id: None,
+            help: None,
+        }
+    }
+
+    pub fn message(&self) -> String {
+        let args: Vec<&str> = self.args.iter().map(String::as_str).collect();
+        self.code.message(&args)
+    }
+
+    pub fn help_text(&self) -> Option<String> {
+        let args: Vec<&str> = self.args.iter().map(String::as_str).collect();
+        self.help
+            .clone()
+            .or_else(|| self.code.help(&args))
+            .filter(|h| !h.is_empty())
+    }
+
+    pub fn at(mut self, id: i64) -> Self {
+        if self.span_id.is_none() {
+            self.span_id = usize::try_from(id).ok();
+        }
+        self
+    }
+
+    pub fn help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+
+    /// As a Rhai error.
+    pub fn into_rhai(self) -> Box<EvalAltResult> {
+        Box::new(EvalAltResult::ErrorRuntime(
+            Dynamic::from(self),
+            Position::NONE,
+        ))
+    }
+
+    /// The pmo error inside a Rhai error, looking through the function-call wrappers.
+    pub fn from_rhai(err: &EvalAltResult) -> Option<ScriptError> {
+        match err {
+            EvalAltResult::ErrorRuntime(value, _) => value.clone().try_cast::<ScriptError>(),
+            EvalAltResult::ErrorInFunctionCall(_, _, inner, _) => Self::from_rhai(inner),
+            _ => None,
+        }
+    }
+
+    /// A unit error, classified.
+    pub fn unit(e: UnitError) -> Self {
+        match &e {
+            UnitError::Unknown { unit, suggestion } => {
+                let help = match suggestion {
+                    Some(s) => format!("did you mean `{s}`?"),
+                    None => "known units include mm, m, deg, rad, s, ms, mm/s, rad/s, rad/s^2, kg, J, N*m".into(),
+                };
+                ScriptError::new(&codes::UNKNOWN_UNIT, &[unit, &help])
+            }
+            UnitError::Syntax { .. } => ScriptError::say(&codes::MALFORMED_UNIT, e.to_string()),
+            UnitError::Mismatch {
+                expected,
+                found,
+                context,
+            } => {
+                let help = format!(
+                    "write it in {}, like `1 {}`",
+                    expected.si_unit(),
+                    expected.si_unit()
+                );
+                let help = if expected.is_none() {
+                    "give it without a unit".to_string()
+                } else {
+                    help
+                };
+                ScriptError::new(
+                    &codes::DIMENSION_MISMATCH,
+                    &[context, &expected.described(), &found.described(), &help],
+                )
+            }
+            UnitError::NonFinite { .. } => ScriptError::say(&codes::NON_FINITE, e.to_string()),
+            _ => ScriptError::say(&codes::SCRIPT_ERROR, e.to_string()),
+        }
+    }
+
+    /// A motion-core error, classified into lang's table.
+    pub fn motion(e: &MotionError) -> Self {
+        let whole = |code: &'static ErrorCode| ScriptError::say(code, e.to_string());
+        match e {
+            MotionError::Unit(u) => Self::unit(u.clone()),
+            MotionError::Geometry(g) => match g {
+                GeometryError::NonFinite { .. } => whole(&codes::NON_FINITE),
+                GeometryError::RadiusTooSmall {
+                    radius, half_chord, ..
+                } => ScriptError::new(
+                    &codes::ARC_RADIUS_TOO_SMALL,
+                    &[&mm(*radius), &mm(*half_chord)],
+                ),
+                GeometryError::EmptyPath => ScriptError::new(&codes::EMPTY_PATH, &["?"]),
+                GeometryError::Gap { .. } => whole(&codes::SCRIPT_ERROR),
+                GeometryError::ZeroLength { .. }
+                | GeometryError::BadStep { .. }
+                | GeometryError::TooManySamples { .. } => whole(&codes::SCRIPT_ERROR),
+                _ => whole(&codes::DEGENERATE_ARC),
+            },
+            MotionError::Kinematics(k) => match k {
+                KinematicsError::OutOfReach { point, .. } => {
+                    ScriptError::new(&codes::UNREACHABLE, &[&point_mm(point), &e.to_string()])
+                }
+                KinematicsError::JointLimit {
+                    joint,
+                    angle,
+                    min,
+                    max,
+                    ..
+                } => ScriptError::new(
+                    &codes::JOINT_RANGE,
+                    &[
+                        &joint.to_string(),
+                        &format!("{:.2}°", angle.to_degrees()),
+                        &format!("{:.1}° to {:.1}°", min.to_degrees(), max.to_degrees()),
+                        &e.to_string(),
+                    ],
+                ),
+                KinematicsError::Singular { .. } => {
+                    ScriptError::new(&codes::SINGULARITY, &["this point", &e.to_string()])
+                }
+                KinematicsError::NonFinite => whole(&codes::NON_FINITE),
+            },
+            MotionError::Profile(p) => match p {
+                ProfileError::TooFast {
+                    lambda,
+                    joint,
+                    asked,
+                    allowed,
+                } => ScriptError::new(
+                    &codes::VELOCITY_LIMIT,
+                    &[
+                        &mm(*lambda),
+                        &joint.to_string(),
+                        &format!("{asked:.4} rad/s"),
+                        &format!("{allowed:.4} rad/s"),
+                    ],
+                ),
+                ProfileError::EnergyTooHigh {
+                    energy, max_energy, ..
+                } => ScriptError::new(
+                    &codes::ENERGY_TOO_HIGH,
+                    &[&format!("{energy:.4} J"), &format!("{max_energy:.4} J")],
+                ),
+                ProfileError::BadSpeed { lambda, speed } => ScriptError::new(
+                    &codes::SPEED_NOT_POSITIVE,
+                    &[&format!("{speed} m/s"), &mm(*lambda)],
+                ),
+                ProfileError::NotAtStart { robot, start, .. } => ScriptError::new(
+                    &codes::MOVE_NOT_AT_START,
+                    &[&point_mm(start), &point_mm(robot), "<path>"],
+                ),
+                ProfileError::BadEnergy { energy } => ScriptError::new(
+                    &codes::BAD_PROFILE_ARGUMENT,
+                    &[
+                        "constant_energy",
+                        "a positive energy",
+                        &format!("{energy} J"),
+                        "for example `constant_energy 2 J`",
+                    ],
+                ),
+                ProfileError::Stuck { .. } => ScriptError::new(
+                    &codes::INFEASIBLE_PROFILE,
+                    &[&e.to_string(), "check the joint limits"],
+                ),
+                _ => whole(&codes::SCRIPT_ERROR),
+            },
+            MotionError::Pulse(p) => match p {
+                PulseError::TooManyPulses {
+                    axis,
+                    cycle,
+                    pulses,
+                    max,
+                } => ScriptError::new(
+                    &codes::PULSES_OVER_MAX,
+                    &[
+                        &axis.to_string(),
+                        &pulses.to_string(),
+                        &cycle.to_string(),
+                        &max.to_string(),
+                    ],
+                ),
+                PulseError::UnmappedJoint { joint } => {
+                    ScriptError::new(&codes::JOINT_WITHOUT_AXIS, &[&joint.to_string()])
+                }
+                PulseError::BadPeriod {
+                    requested,
+                    tick,
+                    min,
+                    max,
+                } => ScriptError::new(
+                    &codes::CARD_VALUE_RANGE,
+                    &[
+                        "dda",
+                        &format!("{:.4} ms", requested * 1e3),
+                        &format!(
+                            "{:.4} ms to {:.1} ms in ticks of {:.6} ms",
+                            min * 1e3,
+                            max * 1e3,
+                            tick * 1e3
+                        ),
+                    ],
+                ),
+                PulseError::BadAxis { .. } => whole(&codes::SCRIPT_ERROR),
+            },
+        }
+    }
+
+    /// A located motion error: the span of the segment it happened on when
+    /// `segment_ids` knows it, else `id`.
+    pub fn located(e: &Located, id: i64, segment_ids: &[i64]) -> Self {
+        let err = Self::motion(&e.error);
+        match e.at.and_then(|at| segment_ids.get(at.segment)) {
+            Some(&seg) => err.at(seg),
+            None => err.at(id),
+        }
+    }
+}
+
+impl From<ScriptError> for Box<EvalAltResult> {
+    fn from(e: ScriptError) -> Self {
+        e.into_rhai()
+    }
+}
+
+/// `what` must be `expected`, found `found` (E0906).
+pub fn type_mismatch(what: &str, expected: &str, found: &str) -> ScriptError {
+    ScriptError::new(&codes::TYPE_MISMATCH, &[what, expected, found])
+}
+
+/// A card or setting value out of range (E0805).
+pub fn out_of_range(what: &str, value: &str, range: &str) -> ScriptError {
+    ScriptError::new(&codes::CARD_VALUE_RANGE, &[what, value, range])
+}

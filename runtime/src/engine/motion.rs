@@ -1,0 +1,282 @@
+//! Motion statements: `__move`, `__goto`, `__wait`, `__home`, `__segment_path`.
+//!
+//! A `speed |s| ...` closure is evaluated from Rust through [`SpeedLaw`]:
+//! each sample calls the function pointer within the `__move` call's context
+//! (no re-run of the script's top level), with s as a length quantity, and
+//! the result must be a velocity.
+
+use std::sync::Arc;
+
+use pmo_stdlib::error::Located;
+use pmo_stdlib::geometry::PathBuilder;
+use pmo_stdlib::profile::{ConstantSpeed, EnergyLevel, Profile, SpeedLaw};
+use pmo_stdlib::units::{Dim, Quantity};
+use rhai::{
+    Dynamic, EvalAltResult, FnPtr, FuncRegistration, ImmutableString, Module, NativeCallContext,
+};
+
+use pmo_lang::codes;
+
+use super::error::{Res, ScriptError, type_mismatch};
+use super::path::{ScriptPath, ScriptPoint, short_type};
+use super::quantity::{as_quantity, expect};
+use super::state::{MotionState, StateHandle};
+
+pub const PROFILES: &[&str] = &["cruise", "time_optimal", "constant_energy", "speed"];
+
+/// A script closure as a speed law. The first failure is kept whole (a
+/// dimension error, a throw, a sandbox limit) so the move reports it instead
+/// of the planner's summary.
+struct ClosureLaw<'a, 'c> {
+    ctx: &'a NativeCallContext<'c>,
+    f: &'a FnPtr,
+    failure: Option<Box<EvalAltResult>>,
+}
+
+impl SpeedLaw for ClosureLaw<'_, '_> {
+    fn speed_at(&mut self, lambda: f64) -> Result<f64, String> {
+        let arg = Dynamic::from(Quantity::new(lambda, Dim::LENGTH));
+        let out = self.f.call_raw(self.ctx, None, [arg]).and_then(|v| {
+            let q = as_quantity(&v).ok_or_else(|| {
+                ScriptError::new(
+                    &codes::DIMENSION_MISMATCH,
+                    &[
+                        "the speed law's result",
+                        "velocity",
+                        &format!("a {}", short_type(&v)),
+                        "return a path speed like `40 mm/s`",
+                    ],
+                )
+                .into_rhai()
+            })?;
+            q.expect(Dim::VELOCITY, "the speed law's result")
+                .map_err(|e| ScriptError::unit(e).into_rhai())
+        });
+        out.map_err(|e| {
+            let msg = match ScriptError::from_rhai(&e) {
+                Some(s) => s.message(),
+                None => e.to_string(),
+            };
+            self.failure.get_or_insert(e);
+            msg
+        })
+    }
+}
+
+fn motion_error(e: &Located, id: i64, path: Option<&ScriptPath>) -> ScriptError {
+    let ids: &[i64] = path.map(|p| &*p.segment_ids).unwrap_or(&[]);
+    let mut err = ScriptError::located(e, id, ids);
+    if err.code.code == codes::MOVE_NOT_AT_START.code {
+        // The robot is elsewhere: the fix is a goto before the move.
+        err.span_id = usize::try_from(id).ok();
+        if let Some(p) = path.filter(|p| !p.name.is_empty() && p.name.as_str() != "__segment") {
+            err.args[2] = p.name.to_string();
+        }
+    }
+    err
+}
+
+fn do_move(
+    ctx: &NativeCallContext,
+    id: i64,
+    path: &Dynamic,
+    profile: &str,
+    arg: &Dynamic,
+    clamp: bool,
+) -> Result<(), Box<EvalAltResult>> {
+    let p = path.clone().try_cast::<ScriptPath>().ok_or_else(|| {
+        type_mismatch(
+            "the target of `move`",
+            "a path",
+            &format!("a {}", short_type(path)),
+        )
+        .at(id)
+    })?;
+    let mut failure = None;
+    let result = StateHandle::with(ctx, |s| {
+        let c = s.compiler()?;
+        let r = match profile {
+            "cruise" => c.move_path(&p.path, Profile::Cruise).map(|_| ()),
+            "time_optimal" => c.move_path(&p.path, Profile::TimeOptimal).map(|_| ()),
+            "constant_energy" => {
+                let energy = if arg
+                    .clone()
+                    .into_immutable_string()
+                    .is_ok_and(|s| s == "max")
+                {
+                    EnergyLevel::Max
+                } else {
+                    EnergyLevel::Joules(expect(arg, Dim::ENERGY, "the energy of constant_energy")?)
+                };
+                c.move_path(&p.path, Profile::ConstantEnergy { energy, clamp })
+                    .map(|_| ())
+            }
+            "speed" => {
+                if let Some(f) = arg.read_lock::<FnPtr>() {
+                    let mut law = ClosureLaw {
+                        ctx,
+                        f: &f,
+                        failure: None,
+                    };
+                    let r = c
+                        .move_path(
+                            &p.path,
+                            Profile::Speed {
+                                law: &mut law,
+                                clamp,
+                            },
+                        )
+                        .map(|_| ());
+                    failure = law.failure;
+                    r
+                } else {
+                    let v = expect(arg, Dim::VELOCITY, "the path speed")?;
+                    let mut law = ConstantSpeed(v);
+                    c.move_path(
+                        &p.path,
+                        Profile::Speed {
+                            law: &mut law,
+                            clamp,
+                        },
+                    )
+                    .map(|_| ())
+                }
+            }
+            other => {
+                return Err(ScriptError::new(
+                    &codes::UNKNOWN_PROFILE,
+                    &[other, &format!("the profiles are {}", PROFILES.join(", "))],
+                ));
+            }
+        };
+        r.map_err(|e| motion_error(&e, id, Some(&p)))
+    });
+    if let Some(f) = failure {
+        // The closure's own error, located at the move.
+        return Err(match ScriptError::from_rhai(&f) {
+            Some(mut e) => {
+                e.span_id = usize::try_from(id).ok();
+                e.into_rhai()
+            }
+            None => match *f {
+                EvalAltResult::ErrorRuntime(ref v, _) => {
+                    ScriptError::say(&codes::SCRIPT_ERROR, format!("the speed law threw: {v}"))
+                        .at(id)
+                        .into_rhai()
+                }
+                _ => f,
+            },
+        });
+    }
+    result.map_err(|e| e.at(id).into_rhai())
+}
+
+fn goto(s: &mut MotionState, target: &Dynamic) -> Result<(), ScriptError> {
+    if let Some(p) = target.clone().try_cast::<ScriptPath>() {
+        let start = p.path.start();
+        s.compiler()?
+            .goto_point(&start)
+            .map_err(|e| ScriptError::motion(&e.error))?;
+        return Ok(());
+    }
+    let p = target.clone().try_cast::<ScriptPoint>().ok_or_else(|| {
+        type_mismatch(
+            "the target of `goto`",
+            "a point or joint angles",
+            &format!("a {}", short_type(target)),
+        )
+    })?;
+    match p.as_angles() {
+        Some(q) => s.compiler()?.goto_joints(q).map(|_| ()),
+        None => {
+            let point = p.resolve(s)?;
+            s.compiler()?.goto_point(&point).map(|_| ())
+        }
+    }
+    .map_err(|e| ScriptError::motion(&e.error))
+}
+
+macro_rules! reg {
+    ($m:expr, $name:expr, $f:expr) => {
+        FuncRegistration::new($name)
+            .in_global_namespace()
+            .set_into_module($m, $f);
+    };
+}
+
+pub fn register(m: &mut Module) {
+    reg!(m, "__move", |ctx: NativeCallContext,
+                       id: i64,
+                       path: Dynamic,
+                       profile: ImmutableString,
+                       arg: Dynamic,
+                       clamp: bool|
+     -> Res<()> {
+        do_move(&ctx, id, &path, &profile, &arg, clamp)
+    });
+    reg!(m, "__goto", |ctx: NativeCallContext,
+                       id: i64,
+                       target: Dynamic|
+     -> Res<()> {
+        Ok(StateHandle::with(&ctx, |s| goto(s, &target)).map_err(|e| e.at(id))?)
+    });
+    reg!(m, "__wait", |ctx: NativeCallContext,
+                       id: i64,
+                       t: Dynamic|
+     -> Res<()> {
+        Ok(StateHandle::with(&ctx, |s| {
+            let t = expect(&t, Dim::TIME, "the time of a wait")?;
+            s.compiler()?
+                .wait(t)
+                .map(|_| ())
+                .map_err(|e| ScriptError::motion(&e.error))
+        })
+        .map_err(|e| e.at(id))?)
+    });
+    reg!(m, "__home", |ctx: NativeCallContext, id: i64| -> Res<()> {
+        Ok(StateHandle::with(&ctx, |s| {
+            let home = s.robot.home;
+            s.compiler()?
+                .goto_joints(home)
+                .map(|_| ())
+                .map_err(|e| ScriptError::motion(&e.error))
+        })
+        .map_err(|e| e.at(id))?)
+    });
+    reg!(m, "__segment_path", |ctx: NativeCallContext,
+                               id: i64,
+                               kind: ImmutableString,
+                               p: Dynamic|
+     -> Res<ScriptPath> {
+        Ok(StateHandle::with(&ctx, |s| {
+            if kind != "line" {
+                return Err(type_mismatch(
+                    "a one-segment move",
+                    "`line`",
+                    &format!("`{kind}`"),
+                ));
+            }
+            let end = p
+                .clone()
+                .try_cast::<ScriptPoint>()
+                .ok_or_else(|| {
+                    type_mismatch(
+                        "the end of `line to`",
+                        "a point",
+                        &format!("a {}", short_type(&p)),
+                    )
+                })?
+                .resolve(s)?;
+            let start = s.compiler()?.wrist_centre();
+            let mut b = PathBuilder::new(start);
+            b.line_to(end).map_err(|e| ScriptError::motion(&e.into()))?;
+            let path = b.build().map_err(|e| ScriptError::motion(&e.into()))?;
+            Ok(ScriptPath {
+                name: "__segment".into(),
+                path: Arc::new(path),
+                segment_ids: vec![id].into(),
+            })
+        })
+        .map_err(|e| e.at(id))?)
+    });
+}

@@ -1,0 +1,366 @@
+//! The `robot` and `card` blocks: `__robot`, `__robot_set`, `__joint_set`,
+//! `__card`, `__card_set`, `__axis_set`.
+//!
+//! Each value is checked for its dimension (`vmax 0.5 mm/s` names the
+//! angular velocity it needed) and its range (gain 0–63, a DDA period the
+//! card can do, encoder > 0) when it is set, so the error points at the
+//! setting's statement.
+
+use pmo_stdlib::dda::DdaClock;
+use pmo_stdlib::kinematics::{Arm, ElbowSide};
+use pmo_stdlib::program::AxisHeader;
+use pmo_stdlib::robot::Choice;
+use pmo_stdlib::units::Dim;
+use rhai::{Dynamic, FuncRegistration, ImmutableString, Module, NativeCallContext};
+
+use pmo_lang::codes;
+
+use super::error::{Res, ScriptError, out_of_range, type_mismatch};
+use super::path::{ScriptPoint, short_type};
+use super::quantity::{as_quantity, expect};
+use super::state::{MotionState, StateHandle};
+
+pub const ROBOT_SETTINGS: &[&str] = &["plane_x", "elbow", "arm", "resolution", "home"];
+pub const JOINT_SETTINGS: &[&str] = &["vmax", "amax", "min", "max"];
+pub const CARD_SETTINGS: &[&str] = &["dda", "base"];
+pub const AXIS_SETTINGS: &[&str] = &["joint", "gear", "encoder", "gain", "invert"];
+
+fn unknown(kind: &str, name: &str, known: &[&str]) -> ScriptError {
+    let near = known
+        .iter()
+        .min_by_key(|k| edit_distance(k, name))
+        .filter(|k| edit_distance(k, name) <= 2);
+    let help = match near {
+        Some(k) => format!("did you mean `{k}`?"),
+        None => format!("the {kind} settings are: {}", known.join(", ")),
+    };
+    ScriptError::new(&codes::UNKNOWN_SETTING, &[name, kind, &help])
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb))
+                .min(row[j] + 1)
+                .min(row[j + 1] + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+fn range(message: impl Into<String>) -> ScriptError {
+    ScriptError::say(&codes::SCRIPT_ERROR, message)
+}
+
+/// A whole number in `lo..=hi`, given as an integer or an integral dimensionless quantity.
+fn integer(v: &Dynamic, what: &str, lo: i64, hi: i64) -> Result<i64, ScriptError> {
+    let x = expect(v, Dim::NONE, what)?;
+    if x.fract() != 0.0 {
+        return Err(type_mismatch(what, "a whole number", &x.to_string()));
+    }
+    if x < lo as f64 || x > hi as f64 {
+        return Err(out_of_range(what, &x.to_string(), &format!("{lo}–{hi}")));
+    }
+    Ok(x as i64)
+}
+
+fn word(v: &Dynamic, what: &str, words: &[&str]) -> Result<String, ScriptError> {
+    let list = words.join(", ");
+    let s = v.clone().into_immutable_string().map_err(|_| {
+        type_mismatch(
+            what,
+            &format!("one of {list}"),
+            &format!("a {}", short_type(v)),
+        )
+    })?;
+    if words.contains(&s.as_str()) {
+        Ok(s.to_string())
+    } else {
+        Err(ScriptError::new(
+            &codes::BAD_SETTING_VALUE,
+            &[&s, what, &list, &format!("write `{what} {};`", words[0])],
+        ))
+    }
+}
+
+fn robot_set(s: &mut MotionState, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
+    s.check_not_started("robot")?;
+    match name {
+        "plane_x" => {
+            let x = expect(v, Dim::LENGTH, "the plane's x")?;
+            let d2 = s.robot.kinematics.dh[1].d;
+            if (x + d2).abs() > 1e-5 {
+                return Err(range(format!(
+                    "with joint 1 fixed at 90° the wrist centre moves in the plane x = {:.2} mm (−d2), not {:.2} mm",
+                    -d2 * 1e3,
+                    x * 1e3
+                ))
+                .help(format!("write `plane x = {:.2} mm;`", -d2 * 1e3)));
+            }
+            s.plane_x = x;
+        }
+        "elbow" => {
+            s.robot.elbow = match word(v, "elbow", &["up", "down", "auto"])?.as_str() {
+                "up" => Choice::Fixed(ElbowSide::Up),
+                "down" => Choice::Fixed(ElbowSide::Down),
+                _ => Choice::Auto,
+            }
+        }
+        "arm" => {
+            s.robot.arm = match word(v, "arm", &["left", "right", "auto"])?.as_str() {
+                "left" => Choice::Fixed(Arm::Left),
+                "right" => Choice::Fixed(Arm::Right),
+                _ => Choice::Auto,
+            }
+        }
+        "resolution" => {
+            let r = expect(v, Dim::LENGTH, "the resolution")?;
+            if !(1e-6..=0.1).contains(&r) {
+                return Err(range(format!(
+                    "the resolution must be between 0.001 mm and 100 mm, found {} mm",
+                    r * 1e3
+                )));
+            }
+            s.robot.resolution = r;
+        }
+        "home" => {
+            let p = v.clone().try_cast::<ScriptPoint>().ok_or_else(|| {
+                type_mismatch(
+                    "home",
+                    "joint angles (θ1, θ2, θ3) or a wrist-centre point",
+                    &format!("a {}", short_type(v)),
+                )
+            })?;
+            let q = match p.as_angles() {
+                Some(q) => q,
+                None => {
+                    let point = p.resolve(s)?;
+                    pmo_stdlib::joint_path::solve(&s.robot, &point, &s.robot.home)
+                        .map_err(|e| ScriptError::motion(&e.into()))?
+                }
+            };
+            s.robot
+                .kinematics
+                .check_limits(&q)
+                .map_err(|e| ScriptError::motion(&e.into()))?;
+            s.robot.home = q;
+        }
+        other => return Err(unknown("robot", other, ROBOT_SETTINGS)),
+    }
+    Ok(())
+}
+
+fn joint_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
+    s.check_not_started("robot")?;
+    let position_joint = (1..=3).contains(&n);
+    if !(1..=6).contains(&n) || (!position_joint && matches!(name, "vmax" | "amax")) {
+        return Err(range(format!(
+            "the PUMA 560 has joints 1 to 6 and velocity limits for the position joints 1 to 3; there is no `{name}` for joint {n}"
+        )));
+    }
+    let j = (n - 1) as usize;
+    let what = |w: &str| format!("{w} of joint {n}");
+    match name {
+        "vmax" => {
+            let x = expect(v, Dim::ANGULAR_VELOCITY, &what("vmax"))?;
+            if x <= 0.0 {
+                return Err(range(format!("vmax of joint {n} must be positive")));
+            }
+            s.robot.limits.vmax[j] = x;
+        }
+        "amax" => {
+            let x = expect(v, Dim::ANGULAR_ACCELERATION, &what("amax"))?;
+            if x <= 0.0 {
+                return Err(range(format!("amax of joint {n} must be positive")));
+            }
+            s.robot.limits.amax[j] = Some(x);
+        }
+        "min" => s.robot.kinematics.limits[j].min = expect(v, Dim::ANGLE, &what("min"))?,
+        "max" => s.robot.kinematics.limits[j].max = expect(v, Dim::ANGLE, &what("max"))?,
+        other => return Err(unknown("joint", other, JOINT_SETTINGS)),
+    }
+    let r = s.robot.kinematics.limits[j];
+    if r.min > r.max {
+        return Err(range(format!(
+            "joint {n}: min ({:.2}°) is above max ({:.2}°)",
+            r.min.to_degrees(),
+            r.max.to_degrees()
+        )));
+    }
+    Ok(())
+}
+
+fn card_set(s: &mut MotionState, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
+    s.check_not_started("card")?;
+    match name {
+        "dda" => {
+            let t = expect(v, Dim::TIME, "the DDA period")?;
+            DdaClock::new(s.card.tick, t).map_err(|e| ScriptError::motion(&e.into()))?;
+            s.card.requested_period = t;
+        }
+        "base" => s.base = integer(v, "the card's base address", 0, 0xFFFF)? as u16,
+        other => return Err(unknown("card", other, CARD_SETTINGS)),
+    }
+    Ok(())
+}
+
+fn axis_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
+    s.check_not_started("card")?;
+    if !(1..=3).contains(&n) {
+        return Err(out_of_range("the axis number", &n.to_string(), "1–3"));
+    }
+    if !AXIS_SETTINGS.contains(&name) {
+        return Err(unknown("axis", name, AXIS_SETTINGS));
+    }
+    let joint = match name {
+        "joint" => Some(integer(v, &format!("the joint of axis {n}"), 1, 3)? as u8),
+        _ => None,
+    };
+    if let Some(j) = joint
+        && let Some(other) = s
+            .card
+            .axes
+            .iter()
+            .find(|a| a.joint == j && i64::from(a.axis) != n)
+    {
+        return Err(range(format!(
+            "joint {j} is already driven by axis {}",
+            other.axis
+        )));
+    }
+    let idx = match s.card.axes.iter().position(|a| i64::from(a.axis) == n) {
+        Some(i) => i,
+        None => {
+            let axis = n as u8;
+            s.card.axes.push(AxisHeader {
+                axis,
+                joint: axis,
+                gear: 1.0,
+                encoder: 1000,
+                sign: 1,
+                gain: 8,
+            });
+            s.card.axes.sort_by_key(|a| a.axis);
+            s.card.axes.iter().position(|a| a.axis == axis).unwrap_or(0)
+        }
+    };
+    let a = &mut s.card.axes[idx];
+    match name {
+        "joint" => a.joint = joint.unwrap_or(a.joint),
+        "gear" => {
+            let g = expect(v, Dim::NONE, &format!("the gear ratio of axis {n}"))?;
+            if g <= 0.0 {
+                return Err(range(format!(
+                    "the gear ratio of axis {n} must be positive, found {g}"
+                )));
+            }
+            a.gear = g;
+        }
+        "encoder" => {
+            a.encoder = integer(
+                v,
+                &format!("the encoder of axis {n} (pulses per revolution)"),
+                1,
+                1 << 24,
+            )? as u32
+        }
+        "gain" => a.gain = integer(v, &format!("the gain of axis {n}"), 0, 63)? as u8,
+        "invert" => {
+            let on = v
+                .as_bool()
+                .map_err(|_| ScriptError::new(&codes::SETTING_TAKES_NO_VALUE, &["invert"]))?;
+            a.sign = if on { -1 } else { 1 };
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+macro_rules! reg {
+    ($m:expr, $name:expr, $f:expr) => {
+        FuncRegistration::new($name)
+            .in_global_namespace()
+            .set_into_module($m, $f);
+    };
+}
+
+pub fn register(m: &mut Module) {
+    reg!(m, "__robot", |ctx: NativeCallContext,
+                        id: i64,
+                        model: ImmutableString|
+     -> Res<()> {
+        Ok(StateHandle::with(&ctx, |s| {
+            s.check_not_started("robot")?;
+            if model != "puma560" {
+                return Err(range(format!("unknown robot `{model}`"))
+                    .help("the robot pmo knows is `puma560`"));
+            }
+            Ok(())
+        })
+        .map_err(|e| e.at(id))?)
+    });
+    reg!(m, "__robot_set", |ctx: NativeCallContext,
+                            id: i64,
+                            name: ImmutableString,
+                            v: Dynamic|
+     -> Res<()> {
+        Ok(StateHandle::with(&ctx, |s| robot_set(s, &name, &v)).map_err(|e| e.at(id))?)
+    });
+    reg!(m, "__joint_set", |ctx: NativeCallContext,
+                            id: i64,
+                            n: i64,
+                            name: ImmutableString,
+                            v: Dynamic|
+     -> Res<()> {
+        Ok(StateHandle::with(&ctx, |s| joint_set(s, n, &name, &v)).map_err(|e| e.at(id))?)
+    });
+    reg!(m, "__card", |ctx: NativeCallContext,
+                       id: i64,
+                       model: ImmutableString|
+     -> Res<()> {
+        Ok(StateHandle::with(&ctx, |s| {
+            s.check_not_started("card")?;
+            if model != "pcl832" {
+                return Err(
+                    range(format!("unknown card `{model}`")).help("the card pmo knows is `pcl832`")
+                );
+            }
+            // A card block lists its axes: start from none.
+            s.card.axes.clear();
+            Ok(())
+        })
+        .map_err(|e| e.at(id))?)
+    });
+    reg!(m, "__card_set", |ctx: NativeCallContext,
+                           id: i64,
+                           name: ImmutableString,
+                           v: Dynamic|
+     -> Res<()> {
+        Ok(StateHandle::with(&ctx, |s| card_set(s, &name, &v)).map_err(|e| e.at(id))?)
+    });
+    reg!(m, "__axis_set", |ctx: NativeCallContext,
+                           id: i64,
+                           n: Dynamic,
+                           name: ImmutableString,
+                           v: Dynamic|
+     -> Res<()> {
+        let num = as_quantity(&n)
+            .filter(|q| q.dim == Dim::NONE && q.value.fract() == 0.0)
+            .map(|q| q.value as i64);
+        let n = num.ok_or_else(|| {
+            type_mismatch(
+                "an axis number",
+                "a whole number",
+                &format!("a {}", short_type(&n)),
+            )
+            .at(id)
+        })?;
+        Ok(StateHandle::with(&ctx, |s| axis_set(s, n, &name, &v)).map_err(|e| e.at(id))?)
+    });
+}

@@ -1,0 +1,160 @@
+//! The motion state one session's script acts on: robot and card settings,
+//! and the compiler holding where the robot is and the pulses so far.
+//!
+//! Registered functions reach it through the engine's default tag (a
+//! [`StateHandle`]), so one shared module serves every session.
+
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use pmo_stdlib::compiler::{CardSetup, MotionCompiler};
+use pmo_stdlib::dda;
+use pmo_stdlib::program::AxisHeader;
+use pmo_stdlib::robot::{Robot, Workspace};
+use rhai::NativeCallContext;
+
+use pmo_lang::codes;
+
+use super::error::ScriptError;
+
+/// Robot and card as the script has set them, and the compiler once motion began.
+pub struct MotionState {
+    pub robot: Robot,
+    pub card: CardSetup,
+    /// x of the plane planar points (y, z) lie in, metres.
+    pub plane_x: f64,
+    /// I/O base address of the card (kept for the executor).
+    pub base: u16,
+    /// Created at the first motion statement from the settings then.
+    pub compiler: Option<MotionCompiler>,
+}
+
+/// The paper's card: PCL-832, 15 ms asked, axes 2 and 3 on joints 2 and 3
+/// with Table 2's gears and encoders, gain 8 (used when a script has no `card` block).
+pub fn paper_card() -> CardSetup {
+    let axis = |n: u8, gear: f64, encoder: u32| AxisHeader {
+        axis: n,
+        joint: n,
+        gear,
+        encoder,
+        sign: 1,
+        gain: 8,
+    };
+    CardSetup {
+        model: "pcl832".into(),
+        tick: dda::PCL832_TICK,
+        requested_period: 15e-3,
+        max_pulses_per_cycle: dda::PCL832_MAX_PULSES,
+        axes: vec![axis(2, 107.36, 800), axis(3, 53.69, 1000)],
+    }
+}
+
+impl Default for MotionState {
+    fn default() -> Self {
+        let robot = Robot::default();
+        let plane_x = -robot.kinematics.dh[1].d;
+        MotionState {
+            robot,
+            card: paper_card(),
+            plane_x,
+            base: 0x240,
+            compiler: None,
+        }
+    }
+}
+
+impl MotionState {
+    /// The settings without the compiler (for a session's checkpoint).
+    pub fn settings_clone(&self) -> MotionState {
+        MotionState {
+            robot: self.robot.clone(),
+            card: self.card.clone(),
+            plane_x: self.plane_x,
+            base: self.base,
+            compiler: None,
+        }
+    }
+
+    /// Whether points are (x, y, z): joint 1 is on a card axis.
+    pub fn in_space(&self) -> bool {
+        self.card.axes.iter().any(|a| a.joint == 1)
+    }
+
+    /// Fails once motion has begun: the program header is fixed by then.
+    pub fn check_not_started(&self, what: &str) -> Result<(), ScriptError> {
+        if self.compiler.is_some() {
+            Err(ScriptError::say(
+                &codes::SCRIPT_ERROR,
+                format!("the {what} settings cannot be changed after the first motion statement"),
+            )
+            .help("put the robot and card blocks before the first goto, move or wait"))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// The compiler, created from the current settings at the first motion.
+    pub fn compiler(&mut self) -> Result<&mut MotionCompiler, ScriptError> {
+        if self.compiler.is_none() {
+            let mut robot = self.robot.clone();
+            robot.workspace = if self.in_space() {
+                Workspace::Space
+            } else {
+                Workspace::Plane
+            };
+            let compiler = MotionCompiler::new(robot, self.card.clone())
+                .map_err(|e| ScriptError::motion(&e.error))?;
+            self.compiler = Some(compiler);
+        }
+        self.compiler
+            .as_mut()
+            .ok_or_else(|| ScriptError::new(&codes::INTERNAL, &["no compiler"]))
+    }
+}
+
+/// A session's motion state, shared between the session and its engine.
+#[derive(Clone, Default)]
+pub struct StateHandle(pub Arc<Mutex<MotionState>>);
+
+impl std::fmt::Debug for StateHandle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("StateHandle")
+    }
+}
+
+impl StateHandle {
+    pub fn lock(&self) -> MutexGuard<'_, MotionState> {
+        match self.0.lock() {
+            Ok(g) => g,
+            Err(poisoned) => poisoned.into_inner(),
+        }
+    }
+
+    /// The state of the session running `ctx`; fails inside a speed law,
+    /// where the move being planned holds it.
+    pub fn of(ctx: &NativeCallContext) -> Result<StateHandle, ScriptError> {
+        ctx.tag()
+            .and_then(|t| t.clone().try_cast::<StateHandle>())
+            .ok_or_else(|| ScriptError::new(&codes::INTERNAL, &["this engine has no motion state"]))
+    }
+
+    /// Runs `f` on the locked state; a motion statement inside a speed law
+    /// (the state is locked by the move) is an error instead of a deadlock.
+    pub fn with<T>(
+        ctx: &NativeCallContext,
+        f: impl FnOnce(&mut MotionState) -> Result<T, ScriptError>,
+    ) -> Result<T, ScriptError> {
+        let handle = Self::of(ctx)?;
+        let mut guard = match handle.0.try_lock() {
+            Ok(g) => g,
+            Err(std::sync::TryLockError::Poisoned(p)) => p.into_inner(),
+            Err(std::sync::TryLockError::WouldBlock) => {
+                return Err(ScriptError::new(
+                    &codes::NOT_PERMITTED,
+                    &["a robot, card or motion statement inside a speed law"],
+                )
+                .help("a speed law only computes the path speed from s; move other statements out of the closure"));
+            }
+        };
+        f(&mut guard)
+    }
+}

@@ -1,0 +1,2 @@
+//! The `pmo` command.
+fn main() {}
