@@ -1,0 +1,187 @@
+//! Port I/O: the trait the driver is written against, `/dev/port`, and a recorder for tests.
+
+use std::fs::{File, OpenOptions};
+use std::io::{self, Read, Seek, SeekFrom, Write};
+use std::time::Instant;
+
+use crate::card::CardError;
+
+/// x86 port I/O at 16-bit port addresses.
+pub trait PortIo {
+    fn inb(&mut self, port: u16) -> io::Result<u8>;
+    fn outb(&mut self, port: u16, value: u8) -> io::Result<()>;
+    fn inw(&mut self, port: u16) -> io::Result<u16>;
+    fn outw(&mut self, port: u16, value: u16) -> io::Result<()>;
+    /// Waits for the DDA interrupt that ends the running cycle, due at `deadline`. User-space
+    /// hardware access cannot see the card's IRQ, so the default sleeps until the deadline (the
+    /// card's own clock runs the cycle); an emulator runs the simulated cycle instead.
+    fn wait_dda_interrupt(&mut self, deadline: Instant) -> io::Result<()> {
+        sleep_until(deadline);
+        Ok(())
+    }
+    /// True for an emulated card (no real time involved).
+    fn is_emulated(&self) -> bool {
+        false
+    }
+}
+
+/// Sleeps until `deadline`: coarse `thread::sleep`, then a short spin for the last 200 µs.
+pub fn sleep_until(deadline: Instant) {
+    const SPIN: std::time::Duration = std::time::Duration::from_micros(200);
+    loop {
+        let now = Instant::now();
+        if now >= deadline {
+            return;
+        }
+        let left = deadline - now;
+        if left > SPIN {
+            std::thread::sleep(left - SPIN);
+        } else {
+            std::hint::spin_loop();
+        }
+    }
+}
+
+/// Port I/O through Linux's `/dev/port` (seek to the port, read or write bytes).
+///
+/// `/dev/port` does byte accesses: a word is written low byte (port) then high byte (port + 1),
+/// and read the same way. The public driver used 16-bit `outpw`/`inpw`; if the card's ASIC
+/// needs true 16-bit bus cycles, an `ioperm`-based backend is needed (not written yet).
+pub struct DevPort {
+    file: File,
+}
+
+impl DevPort {
+    pub const PATH: &'static str = "/dev/port";
+
+    /// Opens `/dev/port` read-write. Missing or forbidden gives [`CardError::NotPermitted`] with
+    /// what to do.
+    pub fn open() -> Result<Self, CardError> {
+        Self::open_path(Self::PATH)
+    }
+
+    pub fn open_path(path: &str) -> Result<Self, CardError> {
+        match OpenOptions::new().read(true).write(true).open(path) {
+            Ok(file) => Ok(DevPort { file }),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => Err(CardError::NotPermitted {
+                what: format!("{path} does not exist"),
+                hint: "the PCL-832 driver needs Linux's /dev/port (x86, kernel with CONFIG_DEVPORT); \
+                       use the simulator (`--sim`) elsewhere"
+                    .into(),
+            }),
+            Err(e) if e.kind() == io::ErrorKind::PermissionDenied => Err(CardError::NotPermitted {
+                what: format!("cannot open {path}: {e}"),
+                hint: "run as root, or grant this program CAP_SYS_RAWIO and read/write access to /dev/port"
+                    .into(),
+            }),
+            Err(e) => Err(CardError::io(format!("opening {path}"), e)),
+        }
+    }
+
+    fn read_at(&mut self, port: u16, buf: &mut [u8]) -> io::Result<()> {
+        self.file.seek(SeekFrom::Start(u64::from(port)))?;
+        self.file.read_exact(buf)
+    }
+
+    fn write_at(&mut self, port: u16, buf: &[u8]) -> io::Result<()> {
+        self.file.seek(SeekFrom::Start(u64::from(port)))?;
+        self.file.write_all(buf)
+    }
+}
+
+impl PortIo for DevPort {
+    fn inb(&mut self, port: u16) -> io::Result<u8> {
+        let mut b = [0u8; 1];
+        self.read_at(port, &mut b)?;
+        Ok(b[0])
+    }
+    fn outb(&mut self, port: u16, value: u8) -> io::Result<()> {
+        self.write_at(port, &[value])
+    }
+    fn inw(&mut self, port: u16) -> io::Result<u16> {
+        let mut b = [0u8; 2];
+        self.read_at(port, &mut b)?;
+        Ok(u16::from_le_bytes(b))
+    }
+    fn outw(&mut self, port: u16, value: u16) -> io::Result<()> {
+        self.write_at(port, &value.to_le_bytes())
+    }
+}
+
+/// One port access, as recorded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PortOp {
+    Inb(u16),
+    Outb(u16, u8),
+    Inw(u16),
+    Outw(u16, u16),
+    /// A wait for the DDA interrupt.
+    Wait,
+}
+
+/// A port that answers every read with 0 and ignores writes.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NullPort;
+
+impl PortIo for NullPort {
+    fn inb(&mut self, _port: u16) -> io::Result<u8> {
+        Ok(0)
+    }
+    fn outb(&mut self, _port: u16, _value: u8) -> io::Result<()> {
+        Ok(())
+    }
+    fn inw(&mut self, _port: u16) -> io::Result<u16> {
+        Ok(0)
+    }
+    fn outw(&mut self, _port: u16, _value: u16) -> io::Result<()> {
+        Ok(())
+    }
+    fn wait_dda_interrupt(&mut self, _deadline: Instant) -> io::Result<()> {
+        Ok(())
+    }
+    fn is_emulated(&self) -> bool {
+        true
+    }
+}
+
+/// Records every access, passing it on to an inner port (a [`NullPort`] by default).
+#[derive(Debug, Default)]
+pub struct RecordingPort<P = NullPort> {
+    pub inner: P,
+    pub ops: Vec<PortOp>,
+}
+
+impl<P: PortIo> RecordingPort<P> {
+    pub fn new(inner: P) -> Self {
+        RecordingPort {
+            inner,
+            ops: Vec::new(),
+        }
+    }
+}
+
+impl<P: PortIo> PortIo for RecordingPort<P> {
+    fn inb(&mut self, port: u16) -> io::Result<u8> {
+        self.ops.push(PortOp::Inb(port));
+        self.inner.inb(port)
+    }
+    fn outb(&mut self, port: u16, value: u8) -> io::Result<()> {
+        self.ops.push(PortOp::Outb(port, value));
+        self.inner.outb(port, value)
+    }
+    fn inw(&mut self, port: u16) -> io::Result<u16> {
+        self.ops.push(PortOp::Inw(port));
+        self.inner.inw(port)
+    }
+    fn outw(&mut self, port: u16, value: u16) -> io::Result<()> {
+        self.ops.push(PortOp::Outw(port, value));
+        self.inner.outw(port, value)
+    }
+    fn wait_dda_interrupt(&mut self, deadline: Instant) -> io::Result<()> {
+        self.ops.push(PortOp::Wait);
+        self.inner.wait_dda_interrupt(deadline)
+    }
+    fn is_emulated(&self) -> bool {
+        self.inner.is_emulated()
+    }
+}

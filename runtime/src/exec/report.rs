@@ -1,0 +1,150 @@
+//! What an execution reports: plain data (serde) for the CLI summary, JSON and plots.
+
+use serde::{Deserialize, Serialize};
+
+/// How an execution ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "outcome")]
+pub enum Outcome {
+    /// Every program cycle and the settling phase ran.
+    Completed,
+    /// Stopped early by the first fault in [`ExecutionReport::faults`].
+    Stopped,
+}
+
+/// Something that stopped (or would have stopped) the motion.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum FaultKind {
+    /// |error counter| above the executor's following-error limit.
+    FollowingError { axis: u8, error: i32, limit: u32 },
+    /// The card's error counter overflowed (> ±2047); the card reset itself.
+    Overflow { axis: u8 },
+    /// Real-time mode: the next cycle's pulses were not loaded before the cycle boundary.
+    MissedCycle { late_s: f64 },
+    /// The user asked to stop.
+    Interrupted,
+    /// Any other card error (I/O, not ready…), with its message.
+    Card { message: String },
+}
+
+/// A fault and the DDA cycle (0-based) in which it happened.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Fault {
+    pub cycle: u64,
+    #[serde(flatten)]
+    pub kind: FaultKind,
+}
+
+impl std::fmt::Display for Fault {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let c = self.cycle;
+        match &self.kind {
+            FaultKind::FollowingError { axis, error, limit } => write!(
+                f,
+                "cycle {c}: following error {error} pulses on axis {axis} exceeds the limit {limit}"
+            ),
+            FaultKind::Overflow { axis } => write!(
+                f,
+                "cycle {c}: error counter overflow on axis {axis} (beyond ±2047 pulses): the card reset itself"
+            ),
+            FaultKind::MissedCycle { late_s } => write!(
+                f,
+                "cycle {c}: missed the DDA deadline by {:.3} ms",
+                late_s * 1e3
+            ),
+            FaultKind::Interrupted => write!(f, "cycle {c}: interrupted by the user"),
+            FaultKind::Card { message } => write!(f, "cycle {c}: card error: {message}"),
+        }
+    }
+}
+
+/// Per-axis tracking figures, over program and settling cycles.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AxisReport {
+    /// Card axis, 1-based.
+    pub axis: u8,
+    /// Joint it drives, 1-based.
+    pub joint: u8,
+    /// Largest |error counter| seen, pulses.
+    pub max_abs_error: u32,
+    /// RMS of the error counter over the recorded cycles, pulses.
+    pub rms_error: f64,
+    /// Error counter at the end (after settling when it completed), pulses.
+    pub final_error: i32,
+}
+
+/// Real-time mode timing. All zero in fast mode.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Lateness {
+    /// Cycles timed.
+    pub cycles: u64,
+    /// Largest wake-up delay after a cycle boundary, s.
+    pub max_s: f64,
+    /// Mean wake-up delay after a cycle boundary, s.
+    pub mean_s: f64,
+    /// Cycles whose next pulses were loaded after the boundary (each one stops the motion).
+    pub late_count: u64,
+    /// Smallest slack between loading the next cycle and the boundary, s.
+    pub min_margin_s: f64,
+}
+
+/// Per-cycle traces, sample k at the end of DDA cycle k.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Traces {
+    /// Error counter per card axis (axis − 1), pulses.
+    pub error: Vec<[i32; 3]>,
+    /// Actual joint angles θ1–θ3, rad (empty when the card cannot report them).
+    pub joint_angles: Vec<[f64; 3]>,
+}
+
+/// The result of running a pulse program on a card or the simulator.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ExecutionReport {
+    pub outcome: Outcome,
+    /// Real DDA period, s.
+    pub period_s: f64,
+    /// Cycles in the program.
+    pub program_cycles: u64,
+    /// Program cycles run.
+    pub cycles_run: u64,
+    /// `cycles_run × period_s`, s.
+    pub executed_time_s: f64,
+    /// Settling cycles run after the program (zero pulses).
+    pub settle_cycles_run: u64,
+    pub axes: Vec<AxisReport>,
+    /// Faults, in order; the first one stopped the motion.
+    pub faults: Vec<Fault>,
+    pub lateness: Lateness,
+    /// Final joint angles minus the planned final angles, rad (simulator only).
+    pub final_joint_error_rad: Option<[f64; 3]>,
+    /// The card was left with zero pulses loaded and the DDA stopped (reset).
+    pub card_left_safe: bool,
+    pub traces: Traces,
+}
+
+impl ExecutionReport {
+    pub fn completed(&self) -> bool {
+        self.outcome == Outcome::Completed
+    }
+
+    /// Largest |following error| over all axes, pulses.
+    pub fn max_following_error(&self) -> u32 {
+        self.axes.iter().map(|a| a.max_abs_error).max().unwrap_or(0)
+    }
+
+    /// A one-line summary, as the REPL prints it.
+    pub fn summary(&self) -> String {
+        let head = match (&self.outcome, self.faults.first()) {
+            (Outcome::Completed, _) => "ok".to_string(),
+            (Outcome::Stopped, Some(f)) => format!("stopped: {f}"),
+            (Outcome::Stopped, None) => "stopped".to_string(),
+        };
+        format!(
+            "{head}  {:.2} s  {} cycles  max following error {} pulses",
+            self.executed_time_s,
+            self.cycles_run,
+            self.max_following_error()
+        )
+    }
+}
