@@ -267,8 +267,7 @@ fn fold_unit(source: &str, raws: &[Raw], n: usize, diags: &mut Vec<Diagnostic>) 
         return Some(next);
     }
     // attached `/unit`, `*unit`, `·unit` with known unit names
-    loop {
-        let Some(op) = raws.get(next) else { break };
+    while let Some(op) = raws.get(next) {
         let prev_end = raws[next - 1].span.end;
         let is_op = op.span.start == prev_end
             && match op.kind {

@@ -168,11 +168,10 @@ impl<'s> Parser<'s> {
                 suggest::quoted_list(names)
             ),
         };
-        let shown = format!("{}", self.found()).trim_matches('`').to_string();
         self.error(Diagnostic::new(
             &codes::UNKNOWN_SETTING,
             t.span,
-            &[&shown, block, &help],
+            &[word, block, &help],
         ));
         self.recover();
     }
