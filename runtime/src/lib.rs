@@ -5,3 +5,7 @@ pub mod driver;
 pub mod engine;
 pub mod exec;
 pub mod sim;
+pub mod compile;
+pub mod diagnostics;
+pub mod session;
+pub mod cli;

@@ -1,2 +1,9 @@
-//! The `pmo` command.
-fn main() {}
+//! The `pmo` command; see [`pmo_runtime::cli`].
+
+fn main() {
+    let code = std::panic::catch_unwind(pmo_runtime::cli::main).unwrap_or_else(|_| {
+        eprintln!("error[E0999]: internal error: pmo panicked; please report it with the script that caused it");
+        pmo_runtime::cli::EXIT_SCRIPT
+    });
+    std::process::exit(code);
+}

@@ -196,13 +196,14 @@ fn joint_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(),
     Ok(())
 }
 
-fn card_set(s: &mut MotionState, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
+fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
     s.check_not_started("card")?;
     match name {
         "dda" => {
             let t = expect(v, Dim::TIME, "the DDA period")?;
             DdaClock::new(s.card.tick, t).map_err(|e| ScriptError::motion(&e.into()))?;
             s.card.requested_period = t;
+            s.dda_id = Some(id);
         }
         "base" => s.base = integer(v, "the card's base address", 0, 0xFFFF)? as u16,
         other => return Err(unknown("card", other, CARD_SETTINGS)),
@@ -342,7 +343,7 @@ pub fn register(m: &mut Module) {
                            name: ImmutableString,
                            v: Dynamic|
      -> Res<()> {
-        Ok(StateHandle::with(&ctx, |s| card_set(s, &name, &v)).map_err(|e| e.at(id))?)
+        Ok(StateHandle::with(&ctx, |s| card_set(s, id, &name, &v)).map_err(|e| e.at(id))?)
     });
     reg!(m, "__axis_set", |ctx: NativeCallContext,
                            id: i64,

@@ -24,6 +24,8 @@ pub struct MotionState {
     pub plane_x: f64,
     /// I/O base address of the card (kept for the executor).
     pub base: u16,
+    /// Span id of the last `dda` setting, until its warning is given.
+    pub dda_id: Option<i64>,
     /// Created at the first motion statement from the settings then.
     pub compiler: Option<MotionCompiler>,
 }
@@ -57,6 +59,7 @@ impl Default for MotionState {
             card: paper_card(),
             plane_x,
             base: 0x240,
+            dda_id: None,
             compiler: None,
         }
     }
@@ -70,6 +73,7 @@ impl MotionState {
             card: self.card.clone(),
             plane_x: self.plane_x,
             base: self.base,
+            dda_id: self.dda_id,
             compiler: None,
         }
     }

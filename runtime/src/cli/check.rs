@@ -1,0 +1,28 @@
+//! `pmo check FILE [--json]`: everything `compile` does, nothing written.
+
+use std::path::Path;
+
+use super::{EXIT_SCRIPT, EXIT_USAGE, Output, read_source, render};
+use crate::compile::{CompileOptions, compile};
+
+pub fn run(path: &Path, json: bool, out: &mut Output) -> i32 {
+    let Some(source) = read_source(path, out) else {
+        return EXIT_USAGE;
+    };
+    let (diags, code) = match compile(&source, &CompileOptions::default()) {
+        Ok(c) => (c.warnings, 0),
+        Err(d) => (d, EXIT_SCRIPT),
+    };
+    let name = path.display().to_string();
+    if json {
+        out.stdout
+            .push_str(&pmo_lang::diagnostic::to_json(&diags, &name, &source));
+        out.stdout.push('\n');
+    } else {
+        render(&diags, path, &source, out);
+        if code == 0 {
+            out.stderr.push_str(&format!("{name}: ok\n"));
+        }
+    }
+    code
+}

@@ -1,0 +1,163 @@
+//! Runtime failures as lang [`Diagnostic`]s: a pmo function's
+//! [`ScriptError`] points at its statement through the span id; Rhai's own
+//! errors (parse errors, undefined names, sandbox limits) carry a position in
+//! the generated code, which the [`SourceMap`] turns back into a user span.
+//! Every code and its wording come from [`pmo_lang::codes`].
+
+use pmo_lang::codes::{self, ErrorCode};
+use pmo_lang::{Diagnostic, SourceMap, Span};
+use rhai::{EvalAltResult, ParseError, ParseErrorType, Position};
+
+use crate::engine::{Limits, ScriptError};
+
+/// The user span of a Rhai position, if it has one.
+fn user_span(pos: Position, map: &SourceMap) -> Option<Span> {
+    map.user_span(pos.line()?, pos.position().unwrap_or(1))
+}
+
+fn diag(code: &ErrorCode, span: Span, args: &[&str]) -> Diagnostic {
+    Diagnostic::new(code, span, args)
+}
+
+/// A pmo function's error: at its span id, else at `fallback`.
+pub fn from_script_error(e: &ScriptError, map: &SourceMap, fallback: Span) -> Diagnostic {
+    let span = e.span_id.and_then(|id| map.span(id)).unwrap_or(fallback);
+    let mut d = Diagnostic {
+        code: e.code.code,
+        severity: e.code.severity,
+        message: e.message(),
+        span,
+        labels: Vec::new(),
+        help: None,
+    };
+    d.help = e.help_text();
+    d
+}
+
+/// Any error of running the generated code.
+pub fn from_eval(e: &EvalAltResult, map: &SourceMap, limits: &Limits, whole: Span) -> Diagnostic {
+    let at = |pos: Position| user_span(pos, map).unwrap_or(whole);
+    if let Some(se) = ScriptError::from_rhai(e) {
+        return from_script_error(&se, map, innermost_span(e, map).unwrap_or(whole));
+    }
+    let text = |e: &EvalAltResult| {
+        let s = e.to_string();
+        match s.rfind(" (line ") {
+            Some(i) => s[..i].to_string(),
+            None => s,
+        }
+    };
+    match e {
+        EvalAltResult::ErrorInFunctionCall(_, _, inner, pos) => {
+            let d = from_eval(inner, map, limits, at(*pos));
+            if inner.position().is_none() {
+                Diagnostic {
+                    span: at(*pos),
+                    ..d
+                }
+            } else {
+                d
+            }
+        }
+        EvalAltResult::ErrorTooManyOperations(pos) => diag(
+            &codes::TOO_MANY_OPERATIONS,
+            at(*pos),
+            &[&limits.max_operations.to_string()],
+        ),
+        EvalAltResult::ErrorStackOverflow(pos) => diag(
+            &codes::CALL_DEPTH,
+            at(*pos),
+            &[&limits.max_call_levels.to_string()],
+        ),
+        EvalAltResult::ErrorDataTooLarge(what, pos) => {
+            let limit = if what.contains("rray") {
+                format!("{} elements", limits.max_array_size)
+            } else if what.contains("ap") {
+                format!("{} entries", limits.max_map_size)
+            } else {
+                format!("{} bytes", limits.max_string_size)
+            };
+            diag(&codes::DATA_TOO_LARGE, at(*pos), &[what, &limit])
+        }
+        EvalAltResult::ErrorVariableNotFound(name, pos) => diag(
+            &codes::UNDEFINED_NAME,
+            at(*pos),
+            &[
+                name,
+                "define it with `let` (or `path NAME { ... }`) before this line",
+            ],
+        ),
+        EvalAltResult::ErrorFunctionNotFound(sig, pos) => {
+            let name = sig
+                .split(' ')
+                .next()
+                .unwrap_or(sig)
+                .split('(')
+                .next()
+                .unwrap_or(sig);
+            let help = if name.starts_with("__") {
+                "a pmo statement got a value of the wrong kind here (see docs/translation.md)"
+                    .to_string()
+            } else {
+                format!("define `fn {name}(...)` or check the number and kinds of the arguments")
+            };
+            diag(&codes::UNKNOWN_FUNCTION, at(*pos), &[sig, &help])
+        }
+        EvalAltResult::ErrorModuleNotFound(name, pos) => diag(
+            &codes::NOT_PERMITTED,
+            at(*pos),
+            &[&format!("importing the module `{name}`")],
+        ),
+        EvalAltResult::ErrorTerminated(_, pos) => diag(&codes::INTERRUPTED, at(*pos), &[]),
+        EvalAltResult::ErrorRuntime(v, pos) => diag(
+            &codes::SCRIPT_ERROR,
+            at(*pos),
+            &[&format!("the script threw: {v}")],
+        ),
+        other => diag(&codes::SCRIPT_ERROR, at(other.position()), &[&text(other)]),
+    }
+}
+
+/// The position of the innermost call in a chain of function-call errors.
+fn innermost_span(e: &EvalAltResult, map: &SourceMap) -> Option<Span> {
+    match e {
+        EvalAltResult::ErrorInFunctionCall(_, _, inner, pos) => {
+            innermost_span(inner, map).or_else(|| user_span(*pos, map))
+        }
+        other => user_span(other.position(), map),
+    }
+}
+
+/// A Rhai parse error of the generated code (lang catches most syntax
+/// errors first; what remains is plain-Rhai syntax lang passes through).
+pub fn from_parse(e: &ParseError, map: &SourceMap, limits: &Limits, whole: Span) -> Diagnostic {
+    let span = user_span(e.1, map).unwrap_or(whole);
+    match &*e.0 {
+        ParseErrorType::MissingToken(token, what) => diag(
+            &codes::EXPECTED,
+            span,
+            &[&format!("`{token}`"), "something else", what],
+        ),
+        ParseErrorType::ExprTooDeep => diag(
+            &codes::DATA_TOO_LARGE,
+            span,
+            &[
+                "an expression's nesting",
+                &format!("{} levels", limits.max_expr_depth),
+            ],
+        ),
+        ParseErrorType::VariableUndefined(name) => diag(
+            &codes::UNDEFINED_NAME,
+            span,
+            &[
+                name,
+                "define it with `let` (or `path NAME { ... }`) before this line",
+            ],
+        ),
+        other => diag(
+            &codes::SCRIPT_ERROR,
+            span,
+            &[&format!("syntax error: {other}")],
+        ),
+    }
+}
