@@ -121,4 +121,17 @@ mod tests {
         assert_eq!(line_col(s, 4), (2, 1)); // inside µ: clamped back
         assert_eq!(line_col(s, 100), (2, 5));
     }
+
+    #[test]
+    fn json_has_code_span_and_position() {
+        let src = "let a = 1;\nwait 5 msec;";
+        let d = crate::translate(src).unwrap_err();
+        let json: serde_json::Value = serde_json::from_str(&to_json(&d, "x.pmo", src)).unwrap();
+        assert_eq!(json[0]["code"], "E0301");
+        assert_eq!(json[0]["severity"], "error");
+        assert_eq!(json[0]["line"], 2);
+        assert_eq!(json[0]["column"], 8);
+        assert_eq!(json[0]["span"]["start"], 18);
+        assert_eq!(json[0]["help"], "did you mean `ms`?");
+    }
 }

@@ -1,25 +1,37 @@
 //! The .pmo syntax: lexer, motion-statement parser, translation into Rhai
 //! with a source map, diagnostics as plain data, highlighting.
+//!
+//! ```
+//! let t = pmo_lang::translate("wait 500 ms;").unwrap();
+//! assert_eq!(t.rhai, r#"__wait(0, __q(500.0, "ms"));"#);
+//! assert_eq!(t.map.span(0).unwrap().text("wait 500 ms;"), "wait 500 ms");
+//! ```
+//!
+//! The pipeline: [`lexer::lex`] (logos; quantities folded into one token) →
+//! [`parser::parse`] (motion statements where a statement starts, plain Rhai
+//! kept as token runs) → [`globals::analyse`] (top-level values functions
+//! read) → [`translate::emit`] (Rhai text + [`SourceMap`]), per
+//! `docs/translation.md`. All wording is in [`codes`]; [`render`] draws
+//! diagnostics with miette; [`diagnostic::to_json`] is the `--json` form.
 
 pub mod codes;
 pub mod diagnostic;
+pub mod globals;
+pub mod highlight;
 pub mod lexer;
+pub mod parser;
+pub mod render;
+pub mod source_map;
 pub mod span;
+pub mod suggest;
 pub mod token;
+pub mod translate;
 pub mod units;
 
-pub use diagnostic::{Diagnostic, Label, Severity, line_col};
-pub use span::Span;
-pub mod globals;
-pub mod parser;
-pub mod source_map;
-pub mod suggest;
-pub mod translate;
-
-pub use parser::parse;
-pub use source_map::SourceMap;
-pub use translate::{Translation, translate};
-pub mod highlight;
-pub mod render;
-
+pub use diagnostic::{Diagnostic, Label, Severity, line_col, to_json};
 pub use highlight::{TokenClass, highlight};
+pub use parser::parse;
+pub use render::render;
+pub use source_map::SourceMap;
+pub use span::Span;
+pub use translate::{Translation, translate};
