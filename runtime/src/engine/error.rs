@@ -120,11 +120,8 @@ impl ScriptError {
                 found,
                 context,
             } => {
-                let help = format!(
-                    "write it in {}, like `1 {}`",
-                    expected.si_unit(),
-                    expected.si_unit()
-                );
+                let (unit, _) = pmo_stdlib::units::Quantity::new(1.0, *expected).display_unit();
+                let help = format!("write it in {unit}, like `1 {unit}`");
                 let help = if expected.is_none() {
                     "give it without a unit".to_string()
                 } else {

@@ -46,7 +46,7 @@ impl Default for Limits {
     /// operations), small enough that a runaway script stops within a second.
     fn default() -> Self {
         Limits {
-            max_operations: 20_000_000,
+            max_operations: 5_000_000,
             max_call_levels: 64,
             max_expr_depth: 64,
             max_function_expr_depth: 32,

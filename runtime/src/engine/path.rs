@@ -36,16 +36,18 @@ impl ScriptPoint {
 
     /// The point in metres in the base frame.
     pub fn resolve(&self, state: &MotionState) -> Result<Point, ScriptError> {
-        let names: &[&str] = if self.planar {
-            &["y", "_", "z"]
-        } else {
-            &["x", "y", "z"]
-        };
+        let names = ["x", "y", "z"];
         let mut v = [0.0; 3];
         for (i, c) in self.coords.iter().enumerate() {
             if self.planar && i == 0 {
                 v[0] = state.plane_x;
                 continue;
+            }
+            if c.dim != Dim::LENGTH {
+                return Err(ScriptError::new(
+                    &codes::POINT_NOT_LENGTH,
+                    &[names[i], &c.dim.described()],
+                ));
             }
             v[i] = c
                 .expect(
@@ -90,6 +92,20 @@ pub fn short_type(v: &Dynamic) -> String {
         "point".into()
     } else if v.is::<Quantity>() {
         "quantity".into()
+    } else if v.is_int() || v.is_float() {
+        "number".into()
+    } else if v.is_string() {
+        "string".into()
+    } else if v.is_unit() {
+        "nothing (`()`)".into()
+    } else if v.is_bool() {
+        "bool".into()
+    } else if v.is_array() {
+        "array".into()
+    } else if v.is_map() {
+        "object map".into()
+    } else if v.is_fnptr() {
+        "function".into()
     } else {
         v.type_name().rsplit("::").next().unwrap_or("?").into()
     }
