@@ -19,6 +19,16 @@ impl JointRange {
     pub(super) fn fit(&self, angle: f64, near: f64) -> Option<f64> {
         let lo = self.min - LIMIT_TOLERANCE;
         let hi = self.max + LIMIT_TOLERANCE;
+        // Fast path, every joint of Table 1 but 6: a range narrower than a turn
+        // holds at most one representative, and for a principal value it is
+        // within one turn.
+        if self.max - self.min < TAU {
+            for a in [angle, angle + TAU, angle - TAU] {
+                if a >= lo && a <= hi {
+                    return Some(a.max(self.min).min(self.max));
+                }
+            }
+        }
         // The smallest representative ≥ lo (the product may round a hair below).
         let mut first = angle + TAU * ((lo - angle) / TAU).ceil();
         if first < lo {

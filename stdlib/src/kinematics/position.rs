@@ -132,6 +132,15 @@ impl Shoulder {
     }
 }
 
+/// One configuration for `auto`, θ2 not yet solved.
+struct Candidate<T> {
+    arm: Arm,
+    k: f64,
+    t1: f64,
+    t3: f64,
+    tag: T,
+}
+
 /// K = ARM · ELBOW of eqs (12)–(17).
 fn k_of(arm: Arm, elbow: Elbow) -> f64 {
     arm.sign() * elbow.sign()
@@ -233,12 +242,13 @@ impl Puma560 {
         let t3 = [shoulder.theta3(&l, 1.0), shoulder.theta3(&l, -1.0)];
         let candidates = ALL.map(|(arm, elbow)| {
             let k = k_of(arm, elbow);
-            let raw = [
-                t1[(arm == Arm::Left) as usize],
-                shoulder.theta2(&l, arm, k),
-                t3[(k < 0.0) as usize],
-            ];
-            (raw, (arm, elbow))
+            Candidate {
+                arm,
+                k,
+                t1: t1[(arm == Arm::Left) as usize],
+                t3: t3[(k < 0.0) as usize],
+                tag: (arm, elbow),
+            }
         });
         self.nearest(&l, &shoulder, &candidates, previous)
             .map(|(q, (arm, elbow))| (q, arm, elbow))
@@ -261,7 +271,13 @@ impl Puma560 {
         let shoulder = self.planar_shoulder(&l, y, z)?;
         let candidates = [ElbowSide::Up, ElbowSide::Down].map(|side| {
             let (arm, _) = self.planar_indicators(y, side);
-            (shoulder.solve(&l, arm, side.k()), side)
+            Candidate {
+                arm,
+                k: side.k(),
+                t1: FRAC_PI_2,
+                t3: shoulder.theta3(&l, side.k()),
+                tag: side,
+            }
         });
         self.nearest(&l, &shoulder, &candidates, previous)
     }
@@ -367,38 +383,62 @@ impl Puma560 {
         }
     }
 
-    /// Of `candidates` (raw angles, tag), the one inside the limits nearest to
-    /// `previous`; else the failure of the one nearest to it.
+    /// Of `candidates`, the one inside the limits nearest to `previous`; else
+    /// the failure of the one nearest to it.
+    ///
+    /// θ1 and θ3 bound a candidate's max-norm distance from below, so θ2 (one
+    /// atan2 each) is only solved for candidates that could still be nearer
+    /// than the best so far: along a path, usually just the continuous one.
     fn nearest<T: Copy>(
         &self,
         l: &Links,
         shoulder: &Shoulder,
-        candidates: &[([f64; 3], T)],
+        candidates: &[Candidate<T>],
         previous: &[f64; 3],
     ) -> Result<([f64; 3], T), KinematicsError> {
+        let mut bounded = [(f64::INFINITY, 0usize, 0.0, 0.0); 4];
+        let mut n = 0;
+        for (i, c) in candidates.iter().enumerate().take(bounded.len()) {
+            let q1 = self.limits[0].fit(c.t1, previous[0]);
+            let q3 = self.limits[2].fit(c.t3, previous[2]);
+            if let (Some(q1), Some(q3)) = (q1, q3) {
+                let bound = (q1 - previous[0]).abs().max((q3 - previous[2]).abs());
+                bounded[n] = (bound, i, q1, q3);
+                n += 1;
+            }
+        }
+        let bounded = &mut bounded[..n];
+        bounded.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         let mut best: Option<(f64, [f64; 3], T)> = None;
-        let mut closest_misfit: Option<(f64, Misfit)> = None;
-        for &(raw, tag) in candidates {
-            match self.fit(&raw, previous) {
-                Ok(q) => {
-                    let d = max_step(&q, previous);
-                    if best.is_none_or(|(bd, ..)| d < bd) {
-                        best = Some((d, q, tag));
-                    }
-                }
-                Err(misfit) => {
-                    let d = wrapped_step(&raw, previous);
-                    if closest_misfit.is_none_or(|(bd, _)| d < bd) {
-                        closest_misfit = Some((d, misfit));
-                    }
+        for &(bound, i, q1, q3) in bounded.iter() {
+            if best.is_some_and(|(d, ..)| d <= bound) {
+                break;
+            }
+            let c = &candidates[i];
+            let t2 = shoulder.theta2(l, c.arm, c.k);
+            if let Some(q2) = self.limits[1].fit(t2, previous[1]) {
+                let d = bound.max((q2 - previous[1]).abs());
+                if best.is_none_or(|(bd, ..)| d < bd) {
+                    best = Some((d, [q1, q2, q3], c.tag));
                 }
             }
         }
-        match (best, closest_misfit) {
-            (Some((_, q, tag)), _) => Ok((q, tag)),
-            (None, Some((_, misfit))) => Err(self.failure(l, shoulder, misfit, &[])),
+        if let Some((_, q, tag)) = best {
+            return Ok((q, tag));
+        }
+        // None fits: report the candidate nearest to `previous`.
+        let closest = candidates
+            .iter()
+            .filter_map(|c| {
+                let raw = [c.t1, shoulder.theta2(l, c.arm, c.k), c.t3];
+                let misfit = self.fit(&raw, previous).err()?;
+                Some((wrapped_step(&raw, previous), misfit))
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        match closest {
+            Some((_, misfit)) => Err(self.failure(l, shoulder, misfit, &[])),
             // Only with no candidates at all, which the callers never pass.
-            (None, None) => Err(KinematicsError::NonFinite),
+            None => Err(KinematicsError::NonFinite),
         }
     }
 
@@ -411,14 +451,6 @@ impl Puma560 {
             max_reach,
         }
     }
-}
-
-/// Max-norm distance between two joint vectors.
-fn max_step(q: &[f64; 3], previous: &[f64; 3]) -> f64 {
-    q.iter()
-        .zip(previous)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max)
 }
 
 /// Max-norm distance with each angle taken modulo 2π nearest to `previous`.
