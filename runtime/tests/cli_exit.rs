@@ -1,0 +1,141 @@
+//! The `pmo` command's exit codes and outputs: 0 ok, 1 script errors, 2 usage.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn pmo(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_pmo"))
+        .args(args)
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn example(name: &str) -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+fn temp(name: &str, text: &[u8]) -> String {
+    let dir = std::env::temp_dir().join(format!("pmo-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+#[test]
+fn check_ok_is_0() {
+    let (code, _, err) = pmo(&["check", &example("fig3.pmo")]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("ok"));
+}
+
+#[test]
+fn compile_json_has_the_summary() {
+    let (code, out, err) = pmo(&["compile", &example("fig3.pmo")]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let s = &v["summary"];
+    assert_eq!(s["cycles"], 446);
+    assert!(s["duration_s"].as_f64().unwrap() > 6.0);
+    assert!(s["dda"]["period_s"].as_f64().unwrap() < 0.015);
+    assert_eq!(s["axes"][0]["axis"], 2);
+    assert!(s["axes"][0]["net_pulses"].is_i64());
+    assert!(s["axes"][0]["max_pulses_per_cycle"].is_u64());
+    assert_eq!(s["moves"][1]["profile"], "cruise");
+    assert!(v["program"]["runs"].is_array());
+}
+
+#[test]
+fn compile_csv_to_file() {
+    let out_path = std::env::temp_dir().join(format!("pmo-cli-{}-fig3.csv", std::process::id()));
+    let (code, _, err) = pmo(&[
+        "compile",
+        &example("fig3.pmo"),
+        "-o",
+        &out_path.display().to_string(),
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(&out_path).unwrap();
+    assert!(csv.starts_with("cycle,"));
+    assert_eq!(csv.lines().count(), 447);
+}
+
+#[test]
+fn run_prints_the_summary_and_says_nothing_ran() {
+    let (code, out, err) = pmo(&["run", &example("fig3.pmo")]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("446"), "{out}");
+    assert!(out.contains("14.8444 ms"), "{out}");
+    assert!(out.contains("dominant joint"), "{out}");
+    assert!(out.contains("nothing was executed"), "{out}");
+}
+
+#[test]
+fn script_errors_are_1_with_a_rendered_diagnostic() {
+    let f = temp(
+        "bad.pmo",
+        b"robot puma560 {\n    joint 2 { vmax 0.5 mm/s; }\n}\n",
+    );
+    for cmd in ["check", "compile", "run"] {
+        let (code, _, err) = pmo(&[cmd, &f]);
+        assert_eq!(code, 1, "{cmd}: {err}");
+        assert!(
+            err.contains("E0306") && err.contains("bad.pmo:2:15"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn check_json_lists_diagnostics() {
+    let f = temp("bad2.pmo", b"let r = 250 mmm;\n");
+    let (code, out, _) = pmo(&["check", &f, "--json"]);
+    assert_eq!(code, 1);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let d = &v[0];
+    assert_eq!(d["code"], "E0301");
+    assert_eq!(d["line"], 1);
+    assert_eq!(d["column"], 13);
+    assert!(d["span"]["start"].is_u64() && d["help"].is_string() && d["message"].is_string());
+}
+
+#[test]
+fn usage_and_unreadable_files_are_2() {
+    assert_eq!(pmo(&[]).0, 2);
+    assert_eq!(pmo(&["frobnicate"]).0, 2);
+    assert_eq!(pmo(&["check"]).0, 2);
+    assert_eq!(pmo(&["check", "/nonexistent/x.pmo"]).0, 2);
+    assert_eq!(
+        pmo(&["compile", &example("fig3.pmo"), "--format", "xml"]).0,
+        2
+    );
+}
+
+#[test]
+fn empty_file_is_ok() {
+    let f = temp("empty.pmo", b"");
+    assert_eq!(pmo(&["check", &f]).0, 0);
+}
+
+#[test]
+fn random_bytes_are_1() {
+    let f = temp(
+        "bytes.pmo",
+        &[0x89, b'P', b'N', b'G', 0, 0xff, 0xfe, b'{', b'('],
+    );
+    let (code, _, err) = pmo(&["check", &f]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("bytes.pmo:1:1"), "{err}");
+}

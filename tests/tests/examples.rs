@@ -1,0 +1,136 @@
+//! Every `examples/*.pmo` compiles, with its key figures pinned: total DDA
+//! cycles, duration, net pulses per axis, and cycles per move. A change in
+//! the planner that moves one of these must be looked at, then re-pinned.
+
+use pmo_runtime::compile::{CompileOptions, Summary, compile};
+
+/// (example, cycles, duration s, net pulses per used axis, (profile, cycles) per move)
+type Pin = (
+    &'static str,
+    u64,
+    f64,
+    &'static [i64],
+    &'static [(&'static str, u64)],
+);
+
+const PINS: &[Pin] = &[
+    (
+        "fig3",
+        446,
+        6.620591,
+        &[13957, -3100],
+        &[("goto", 130), ("cruise", 316)],
+    ),
+    (
+        "profiles",
+        1961,
+        29.109819,
+        &[-3781, 5066],
+        &[
+            ("goto", 114),
+            ("cruise", 148),
+            ("time_optimal", 146),
+            ("wait", 34),
+            ("constant_energy", 170),
+            ("constant_energy", 153),
+            ("speed", 607),
+            ("speed", 589),
+        ],
+    ),
+    (
+        "zigzag",
+        1938,
+        28.768399,
+        &[-1563, 4799],
+        &[("goto", 135), ("time_optimal", 1803)],
+    ),
+    (
+        "arcs",
+        497,
+        7.377654,
+        &[2884, 3663],
+        &[("goto", 86), ("time_optimal", 273), ("cruise", 138)],
+    ),
+    (
+        "space",
+        1137,
+        16.878054,
+        &[-24929, -4647, -30266],
+        &[("goto", 497), ("time_optimal", 359), ("goto", 281)],
+    ),
+];
+
+#[test]
+fn every_example_is_pinned() {
+    let files = pmo_tests::pmo_files("examples");
+    for f in &files {
+        let name = f.file_stem().unwrap().to_string_lossy();
+        assert!(
+            PINS.iter().any(|p| p.0 == name),
+            "examples/{name}.pmo has no pinned figures"
+        );
+    }
+}
+
+#[test]
+fn examples_compile_to_the_pinned_figures() {
+    let mut failures = Vec::new();
+    for &(name, cycles, duration, net, moves) in PINS {
+        let path = pmo_tests::root().join(format!("examples/{name}.pmo"));
+        let source = std::fs::read_to_string(&path).unwrap();
+        let out = match compile(&source, &CompileOptions::default()) {
+            Ok(o) => o,
+            Err(d) => {
+                failures.push(format!(
+                    "{name}: {}",
+                    pmo_lang::render::render(&d, name, &source, false)
+                ));
+                continue;
+            }
+        };
+        assert!(out.warnings.iter().all(|w| !w.is_error()));
+        let p = &out.program;
+        let s = Summary::of(p);
+        // Invariants: the pulses sum to the net displacement; the card maximum holds.
+        let total: Vec<i64> = s.axes.iter().map(|a| a.net_pulses).collect();
+        let by_moves: Vec<i64> = s
+            .axes
+            .iter()
+            .map(|a| {
+                p.moves
+                    .iter()
+                    .map(|m| m.net_pulses[usize::from(a.axis) - 1])
+                    .sum()
+            })
+            .collect();
+        assert_eq!(total, by_moves, "{name}: move pulses do not add up");
+        assert!(
+            s.axes
+                .iter()
+                .all(|a| a.max_pulses_per_cycle <= p.header.max_pulses_per_cycle)
+        );
+        let got_moves: Vec<(&str, u64)> = s.moves.iter().map(|m| (m.profile, m.cycles)).collect();
+        if s.cycles != cycles
+            || (s.duration_s - duration).abs() > 1e-5
+            || total != net
+            || got_moves != moves
+        {
+            failures.push(format!(
+                "{name}: got ({}, {:.6}, {:?}, {:?}), pinned ({cycles}, {duration:.6}, {net:?}, {moves:?})",
+                s.cycles, s.duration_s, total, got_moves
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn an_empty_script_is_an_empty_program() {
+    // Decided: an empty file (or one with only comments) is a valid script
+    // that moves nothing: zero cycles, no diagnostics, exit code 0.
+    for src in ["", "   \n", "// nothing yet\n"] {
+        let out = compile(src, &CompileOptions::default()).unwrap();
+        assert_eq!(out.program.cycles(), 0);
+        assert!(out.warnings.is_empty());
+    }
+}
