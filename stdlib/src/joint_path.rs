@@ -6,7 +6,7 @@
 
 use crate::error::Located;
 use crate::geometry::{Path, Point};
-use crate::kinematics::{ElbowSide, KinematicsError};
+use crate::kinematics::KinematicsError;
 use crate::robot::{Choice, Robot, Workspace};
 
 /// Joint angles θ1–θ3 at samples along a path.
@@ -127,26 +127,8 @@ pub fn solve(
             Some((arm, elbow)) => kin.inverse_position(point, arm, elbow),
             None => kin.inverse_auto(point, previous).map(|(q, _, _)| q),
         },
-        (Workspace::Plane, Choice::Auto) => {
-            // Both elbow sides keep θ1 = 90°: take the one nearest the previous
-            // sample among those inside the limits.
-            let up = kin.inverse_planar(point.y, point.z, ElbowSide::Up);
-            let down = kin.inverse_planar(point.y, point.z, ElbowSide::Down);
-            match (up, down) {
-                (Ok(a), Ok(b)) => Ok(if distance(&a, previous) <= distance(&b, previous) {
-                    a
-                } else {
-                    b
-                }),
-                (Ok(a), Err(_)) => Ok(a),
-                (Err(_), Ok(b)) => Ok(b),
-                (Err(e), Err(_)) => Err(e),
-            }
-        }
+        (Workspace::Plane, Choice::Auto) => kin
+            .inverse_planar_auto(point.y, point.z, previous)
+            .map(|(q, _)| q),
     }
-}
-
-/// Largest joint difference (max-norm), radians.
-fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    (0..3).map(|j| (a[j] - b[j]).abs()).fold(0.0, f64::max)
 }

@@ -56,7 +56,8 @@ pub enum Choice<T> {
 pub struct Robot {
     pub kinematics: Puma560,
     pub workspace: Workspace,
-    /// Elbow side, geometric (DESIGN.md §2); in space mode `Up` is FGL's ELBOW = +1.
+    /// Elbow side, geometric (DESIGN.md §2): the elbow on the counter-clockwise
+    /// side of the shoulder–wrist line; with ARM it fixes FGL's ELBOW indicator.
     pub elbow: Choice<ElbowSide>,
     /// ARM indicator in space mode (the plane fixes it from the sign of y).
     pub arm: Choice<Arm>,
@@ -106,13 +107,14 @@ impl Robot {
     /// The FGL indicators for space mode when both are fixed.
     pub(crate) fn fixed_space_indicators(&self) -> Option<(Arm, Elbow)> {
         match (self.arm, self.elbow) {
-            (Choice::Fixed(arm), Choice::Fixed(side)) => Some((
-                arm,
-                match side {
-                    ElbowSide::Up => Elbow::Upper,
-                    ElbowSide::Down => Elbow::Lower,
-                },
-            )),
+            // ElbowSide::of: the side is Up exactly when ARM · ELBOW < 0.
+            (Choice::Fixed(arm), Choice::Fixed(side)) => {
+                let elbow = [Elbow::Upper, Elbow::Lower]
+                    .into_iter()
+                    .find(|&e| ElbowSide::of(arm, e) == side)
+                    .expect("one elbow indicator gives each side");
+                Some((arm, elbow))
+            }
             _ => None,
         }
     }

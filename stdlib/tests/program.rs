@@ -208,7 +208,7 @@ fn random_limits() -> impl Strategy<Value = MotionLimits> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
 
     #[test]
     fn random_programs_keep_every_invariant(path in random_path(), limits in random_limits(), which in 0..4usize) {

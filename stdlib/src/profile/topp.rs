@@ -25,15 +25,31 @@ struct HalfPlane {
 /// At most 3 joints × 2 sides + 2 reachability sides.
 const MAX_CONSTRAINTS: usize = 8;
 
+/// dθ/dλ and d²θ/dλ² that govern the acceleration on the interval after each
+/// node. At a corner the two sides of the kink differ, and the interval after
+/// it moves with the outgoing slope, so that side's derivatives are used (the
+/// speed there is zero, so the kink itself costs no acceleration).
+fn node_derivatives(path: &JointPath) -> Vec<([f64; 3], [f64; 3])> {
+    let mut out: Vec<_> = (0..path.lambda.len())
+        .map(|i| path.derivatives_at(i))
+        .collect();
+    for &i in &path.corners {
+        if i < path.intervals() {
+            out[i] = (path.slope(i), path.derivatives_at(i + 1).1);
+        }
+    }
+    out
+}
+
 /// The acceleration constraints of node `i`, plus `x + 2Δu ∈ [lo, hi]`.
 fn constraints(
     path: &JointPath,
     limits: &MotionLimits,
+    (d1, d2): ([f64; 3], [f64; 3]),
     i: usize,
     next: (f64, f64),
     out: &mut [HalfPlane; MAX_CONSTRAINTS],
 ) -> usize {
-    let (d1, d2) = path.derivatives_at(i);
     let delta = path.interval_length(i);
     let mut n = 0;
     for j in 0..3 {
@@ -116,6 +132,7 @@ pub fn time_optimal(path: &JointPath, mut cap: Vec<f64>, limits: &MotionLimits) 
     for &i in &path.corners {
         cap[i] = 0.0;
     }
+    let derivatives = node_derivatives(path);
     // Backward pass: controllable sets K_i = [0, hi_i].
     let mut hi = vec![0.0; n + 1];
     let mut planes = [HalfPlane {
@@ -124,7 +141,14 @@ pub fn time_optimal(path: &JointPath, mut cap: Vec<f64>, limits: &MotionLimits) 
         gamma: 0.0,
     }; MAX_CONSTRAINTS];
     for i in (0..n).rev() {
-        let m = constraints(path, limits, i, (0.0, hi[i + 1]), &mut planes);
+        let m = constraints(
+            path,
+            limits,
+            derivatives[i],
+            i,
+            (0.0, hi[i + 1]),
+            &mut planes,
+        );
         let (lo, top) = feasible_x(&planes[..m], cap[i]);
         // x = 0 with u = 0 is always admissible, so the set is never empty;
         // rounding can only make `top` a hair below `lo` = 0.
@@ -133,7 +157,14 @@ pub fn time_optimal(path: &JointPath, mut cap: Vec<f64>, limits: &MotionLimits) 
     // Forward pass: greatest admissible acceleration, staying controllable.
     let mut x = vec![0.0; n + 1];
     for i in 0..n {
-        let m = constraints(path, limits, i, (0.0, hi[i + 1]), &mut planes);
+        let m = constraints(
+            path,
+            limits,
+            derivatives[i],
+            i,
+            (0.0, hi[i + 1]),
+            &mut planes,
+        );
         let u = max_u(&planes[..m], x[i]);
         let next = x[i] + 2.0 * path.interval_length(i) * u;
         x[i + 1] = next.clamp(0.0, hi[i + 1]);
