@@ -62,7 +62,8 @@ fn fig3_like() -> pmo_stdlib::program::PulseProgram {
 fn print_speed(name: &str, params: SimParams) {
     let program = fig3_like();
     let options = ExecOptions::default();
-    let runs = 20;
+    let runs = 50;
+    let cpu0 = thread_cpu_s();
     let t = Instant::now();
     let mut sim_s = 0.0;
     for _ in 0..runs {
@@ -70,10 +71,21 @@ fn print_speed(name: &str, params: SimParams) {
         sim_s += (r.program_cycles + r.settle_cycles_run) as f64 * r.period_s;
     }
     let wall = t.elapsed().as_secs_f64();
+    let cpu = thread_cpu_s().map(|c| c - cpu0.unwrap_or(0.0));
     println!(
-        "{name}: {sim_s:.1} simulated s in {wall:.3} wall s = {:.0}× real time",
-        sim_s / wall
+        "{name}: {sim_s:.1} simulated s in {wall:.3} wall s = {:.0}× real time{}",
+        sim_s / wall,
+        cpu.map(|c| format!(" ({:.0}× per CPU second: {c:.3} s on CPU)", sim_s / c))
+            .unwrap_or_default()
     );
+}
+
+/// This thread's CPU time (Linux `/proc/thread-self/schedstat`), so a loaded machine does not
+/// hide the simulator's own speed.
+fn thread_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
 }
 
 fn bench(c: &mut Criterion) {
@@ -91,7 +103,14 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("sim");
     g.throughput(Throughput::Elements(cycles));
     g.bench_function("fig3_like_move_puma560", |b| {
-        b.iter(|| simulate(black_box(&program), SimParams::default(), &ExecOptions::default()).unwrap())
+        b.iter(|| {
+            simulate(
+                black_box(&program),
+                SimParams::default(),
+                &ExecOptions::default(),
+            )
+            .unwrap()
+        })
     });
     g.finish();
 

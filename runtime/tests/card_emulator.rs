@@ -26,10 +26,7 @@ fn driver_on_emulator_equals_simulator() {
     assert_eq!(direct.axes, via_ports.axes);
     assert!(via_ports.traces.joint_angles.is_empty());
     // Same physics underneath: the emulated arm ended exactly where the simulated one did.
-    assert_eq!(
-        driver.io().model.joint_angles(),
-        sim.model().joint_angles()
-    );
+    assert_eq!(driver.io().model.joint_angles(), sim.model().joint_angles());
 }
 
 #[test]
@@ -43,7 +40,10 @@ fn driver_reports_the_emulated_overflow() {
     let direct = execute(&mut sim, &program, &options).unwrap();
     let mut driver = emulated(&program);
     let via_ports = execute(&mut driver, &program, &options).unwrap();
-    assert!(matches!(direct.faults[0].kind, FaultKind::Overflow { axis: 2 }));
+    assert!(matches!(
+        direct.faults[0].kind,
+        FaultKind::Overflow { axis: 2 }
+    ));
     assert_eq!(direct.faults, via_ports.faults);
     assert_eq!(direct.traces.error, via_ports.traces.error);
     assert!(via_ports.card_left_safe);

@@ -97,11 +97,21 @@ fn refused_arguments_never_reach_a_port() {
     let mut card = Pcl832::new(RecordingPort::new(NullPort), Pcl832Config::default());
     assert!(matches!(
         card.load_pulses(2, 4096),
-        Err(CardError::PulsesOutOfRange { axis: 2, pulses: 4096, max: 4095 })
+        Err(CardError::PulsesOutOfRange {
+            axis: 2,
+            pulses: 4096,
+            max: 4095
+        })
     ));
     assert!(card.load_pulses(2, -5000).is_err());
-    assert!(matches!(card.set_gain(3, 64), Err(CardError::GainOutOfRange { .. })));
-    assert!(matches!(card.set_gain(4, 1), Err(CardError::NoSuchAxis { axis: 4 })));
+    assert!(matches!(
+        card.set_gain(3, 64),
+        Err(CardError::GainOutOfRange { .. })
+    ));
+    assert!(matches!(
+        card.set_gain(4, 1),
+        Err(CardError::NoSuchAxis { axis: 4 })
+    ));
     assert!(card.set_dda_time(0).is_err());
     assert!(matches!(card.enable_dda(), Err(CardError::NotReady(_))));
     assert!(matches!(card.wait_cycle(), Err(CardError::NotReady(_))));
@@ -144,7 +154,10 @@ fn unprivileged_dev_port_says_what_to_do() {
     match DevPort::open() {
         Ok(_) => {}
         Err(CardError::NotPermitted { hint, .. }) => {
-            assert!(hint.contains("root") || hint.contains("simulator"), "{hint}")
+            assert!(
+                hint.contains("root") || hint.contains("simulator"),
+                "{hint}"
+            )
         }
         Err(other) => panic!("unexpected {other:?}"),
     }

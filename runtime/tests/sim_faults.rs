@@ -55,7 +55,10 @@ fn too_fast_overflows_and_the_card_resets_itself() {
     let report = execute(&mut card, &program, &options).unwrap();
     assert_eq!(report.outcome, Outcome::Stopped);
     let fault = &report.faults[0];
-    assert!(matches!(fault.kind, FaultKind::Overflow { .. }), "{fault:?}");
+    assert!(
+        matches!(fault.kind, FaultKind::Overflow { .. }),
+        "{fault:?}"
+    );
     assert!(fault.cycle <= 2, "{fault:?}");
     assert!(fault.to_string().contains("overflow"));
     assert!(report.card_left_safe);
@@ -82,7 +85,10 @@ fn overflow_is_seen_by_the_card_before_the_executor_resets() {
         }
     }
     let e = overflowed.expect("overflow");
-    assert!(matches!(e, pmo_runtime::card::CardError::Overflow { axis: 2, .. }), "{e}");
+    assert!(
+        matches!(e, pmo_runtime::card::CardError::Overflow { axis: 2, .. }),
+        "{e}"
+    );
     assert!(card.axis_status(2).unwrap().overflow);
     assert!(!card.axis_status(2).unwrap().dda_running);
     // The counter was cleared; it only counts the motor coasting to rest since.

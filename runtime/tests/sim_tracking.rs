@@ -23,7 +23,12 @@ fn trapezoid_follows_and_settles_within_one_pulse() {
             axis.axis,
             axis.max_abs_error
         );
-        assert!(axis.final_error.abs() <= 1, "axis {} final {}", axis.axis, axis.final_error);
+        assert!(
+            axis.final_error.abs() <= 1,
+            "axis {} final {}",
+            axis.axis,
+            axis.final_error
+        );
     }
     // The arm ends where the plan ends, to about a pulse (joint 2: 13 670 pulses/rad).
     let err = report.final_joint_error_rad.unwrap();
@@ -41,7 +46,10 @@ fn executed_time_is_cycles_times_period() {
     assert_eq!(report.program_cycles, program.cycles());
     let period = 29.0 * 0.511875e-3;
     assert!((report.period_s - period).abs() < 1e-15);
-    assert_eq!(report.executed_time_s, report.cycles_run as f64 * report.period_s);
+    assert_eq!(
+        report.executed_time_s,
+        report.cycles_run as f64 * report.period_s
+    );
     assert_eq!(report.settle_cycles_run, 40);
     assert_eq!(report.traces.error.len() as u64, program.cycles() + 40);
     assert_eq!(report.traces.joint_angles.len(), report.traces.error.len());

@@ -10,6 +10,9 @@
 //! DDA started (no drift), records how late it woke after each boundary, and stops with
 //! [`FaultKind::MissedCycle`] when the next cycle's pulses were not latched in time.
 
+// Per-axis arrays indexed side by side read clearer with indices.
+#![allow(clippy::needless_range_loop)]
+
 pub mod report;
 
 pub use report::{AxisReport, ExecutionReport, Fault, FaultKind, Lateness, Outcome, Traces};

@@ -86,9 +86,16 @@ fn sign(x: f64) -> f64 {
 
 /// Solves M x = b restricted to the joints in `free` (the others are locked: x = 0 there).
 pub(crate) fn solve_reduced(m: &[[f64; 3]; 3], b: &[f64; 3], free: &[bool; 3]) -> [f64; 3] {
-    let idx: Vec<usize> = (0..3).filter(|&j| free[j]).collect();
+    let mut idx = [0usize; 3];
+    let mut n = 0;
+    for (j, f) in free.iter().enumerate() {
+        if *f {
+            idx[n] = j;
+            n += 1;
+        }
+    }
     let mut x = [0.0; 3];
-    match idx.len() {
+    match n {
         0 => {}
         1 => {
             let i = idx[0];

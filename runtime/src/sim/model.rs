@@ -21,6 +21,9 @@
 //! 7. |e| > 2047 on any axis: overflow — the card resets itself (DDA stopped, counters cleared,
 //!    DAC at 0 V) and flags the axis.
 
+// Per-axis arrays indexed side by side read clearer with indices.
+#![allow(clippy::needless_range_loop)]
+
 use super::arm::{ArmModel, Puma560Arm, inverse_reduced};
 use super::params::{ArmKind, SimParams};
 use crate::card::{AXES, AxisStatus, ERROR_COUNTER_LIMIT, period_for_divisor};
@@ -35,6 +38,20 @@ struct Wiring {
     pulses_per_rad: f64,
     /// Motor radians per joint radian, signed (sign·z).
     motor_per_joint: f64,
+}
+
+/// Per-cycle constants of the sub-step loop.
+struct StepConstants {
+    h: f64,
+    dac_max: f64,
+    volts_per_code: f64,
+    fv_per_hz: f64,
+    kp: [f64; AXES],
+    offset: f64,
+    fv_alpha: f64,
+    inv_ti: [f64; AXES],
+    inv_r: [f64; AXES],
+    every: u64,
 }
 
 /// What a cycle boundary reports.
@@ -214,6 +231,7 @@ impl Pcl832Model {
         };
         let n = self.params.substeps_per_cycle(self.period_s());
         let h = self.period_s() / f64::from(n);
+        let mut k = self.step_constants(h);
         let ended = self.cycle;
         let mut fault = None;
         let mut emitted = [0i64; AXES];
@@ -226,12 +244,13 @@ impl Pcl832Model {
                     emitted[a] = cum;
                 }
             }
-            if let Some(axis) = self.substep(h, &cmd)
+            if let Some(axis) = self.substep(&k, &cmd)
                 && fault.is_none()
             {
                 fault = Some(axis);
                 self.overflow[axis] = true;
                 self.card_reset();
+                k = self.step_constants(h);
             }
         }
         if let Some(axis) = fault {
@@ -245,38 +264,54 @@ impl Pcl832Model {
         CycleEnd::Done(ended)
     }
 
-    /// Advances the plant by one sub-step `h` with `cmd` DDA pulses per axis; returns the
-    /// 0-based axis that overflowed, if any.
-    fn substep(&mut self, h: f64, cmd: &[i32; AXES]) -> Option<usize> {
-        let every = u64::from(self.params.dynamics_every.max(1));
-        if self.substep % every == 0 {
+    /// Constants of the sub-step loop for one cycle of sub-step `h`.
+    fn step_constants(&self, h: f64) -> StepConstants {
+        let card = self.params.card;
+        let dac_max = f64::from(1u32 << (card.dac_bits.clamp(2, 24) - 1));
+        StepConstants {
+            h,
+            dac_max,
+            volts_per_code: card.dac_full_scale_v / dac_max,
+            fv_per_hz: card.dac_full_scale_v / card.fv_full_scale_hz,
+            kp: std::array::from_fn(|a| f64::from(self.gains[a]) / card.gain_divisor),
+            offset: card.offset_codes,
+            fv_alpha: if card.fv_filter_s > 0.0 {
+                1.0 - (-h / card.fv_filter_s).exp()
+            } else {
+                1.0
+            },
+            inv_ti: std::array::from_fn(|a| 1.0 / self.params.drives[a].velocity_integral_s),
+            inv_r: std::array::from_fn(|a| 1.0 / self.params.drives[a].armature_resistance),
+            every: u64::from(self.params.dynamics_every.max(1)),
+        }
+    }
+
+    /// Advances the plant by one sub-step with `cmd` DDA pulses per axis; returns the 0-based
+    /// axis that overflowed, if any.
+    fn substep(&mut self, k: &StepConstants, cmd: &[i32; AXES]) -> Option<usize> {
+        if self.substep.is_multiple_of(k.every) {
             self.update_dynamics();
         }
         self.substep += 1;
+        let h = k.h;
         self.time_s += h;
 
-        let card = self.params.card;
-        let dac_max = f64::from(1u32 << (card.dac_bits - 1));
-        let volts_per_code = card.dac_full_scale_v / dac_max;
-        let fv_per_hz = card.dac_full_scale_v / card.fv_full_scale_hz;
         let mut tau = [0.0; 3];
         for a in 0..AXES {
             self.error[a] += cmd[a];
             let Some(w) = self.wiring[a] else { continue };
-            let d = self.params.drives[a];
+            let d = &self.params.drives[a];
             let e = f64::from(self.error[a]);
-            let mut code = (f64::from(self.gains[a]) * e / card.gain_divisor).trunc();
+            let mut code = (k.kp[a] * e).trunc();
             if self.error[a] != 0 {
-                code += card.offset_codes * e.signum();
+                code += k.offset * e.signum();
             }
-            let code = code.clamp(-dac_max, dac_max - 1.0);
-            let v_dac = code * volts_per_code;
-            let eps = v_dac - self.fv[a];
-            let i_cmd = d.velocity_gain * (eps + self.integral[a] / d.velocity_integral_s);
-            let omega_m = w.motor_per_joint * self.qd[w.joint];
-            let back_emf = d.torque_constant * omega_m;
-            let i_hi = ((d.bus_voltage - back_emf) / d.armature_resistance).min(d.peak_current);
-            let i_lo = ((-d.bus_voltage - back_emf) / d.armature_resistance).max(-d.peak_current);
+            let code = code.clamp(-k.dac_max, k.dac_max - 1.0);
+            let eps = code * k.volts_per_code - self.fv[a];
+            let i_cmd = d.velocity_gain * (eps + self.integral[a] * k.inv_ti[a]);
+            let back_emf = d.torque_constant * w.motor_per_joint * self.qd[w.joint];
+            let i_hi = ((d.bus_voltage - back_emf) * k.inv_r[a]).min(d.peak_current);
+            let i_lo = ((-d.bus_voltage - back_emf) * k.inv_r[a]).max(-d.peak_current);
             let i = i_cmd.clamp(i_lo, i_hi.max(i_lo));
             if i == i_cmd || (i_cmd > i) == (eps < 0.0) {
                 self.integral[a] += eps * h;
@@ -299,16 +334,12 @@ impl Pcl832Model {
             if !self.free[j] {
                 continue;
             }
-            let qdd: f64 = (0..3).map(|k| self.minv[j][k] * net[k]).sum();
+            let qdd =
+                self.minv[j][0] * net[0] + self.minv[j][1] * net[1] + self.minv[j][2] * net[2];
             self.qd[j] += qdd * h;
             self.q[j] += self.qd[j] * h;
         }
 
-        let alpha = if card.fv_filter_s > 0.0 {
-            1.0 - (-h / card.fv_filter_s).exp()
-        } else {
-            1.0
-        };
         let mut overflow = None;
         for a in 0..AXES {
             if let Some(w) = self.wiring[a] {
@@ -317,7 +348,7 @@ impl Pcl832Model {
                 self.error[a] -= (enc - self.encoder[a]) as i32;
                 self.encoder[a] = enc;
                 let hz = w.pulses_per_rad * self.qd[w.joint];
-                self.fv[a] += alpha * (hz * fv_per_hz - self.fv[a]);
+                self.fv[a] += k.fv_alpha * (hz * k.fv_per_hz - self.fv[a]);
             }
             if self.error[a].abs() > ERROR_COUNTER_LIMIT && overflow.is_none() {
                 overflow = Some(a);

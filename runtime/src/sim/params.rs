@@ -17,8 +17,8 @@ pub struct SimParams {
     /// floor: ≥ 20× the servo's fastest loop, ≈ 300 rad/s).
     pub substep_hz: f64,
     /// The arm's inertia matrix and Coriolis + gravity torques are re-evaluated every this many
-    /// sub-steps (they change by < 1e-3 relative over 1 ms at 0.5 rad/s); motor, amplifier,
-    /// friction and the card's loop run every sub-step. Default 10 (1 ms at 10 kHz).
+    /// sub-steps (at 0.5 rad/s the arm turns 1 mrad in 2 ms: M and g change by < 0.1 %); motor, amplifier,
+    /// friction and the card's loop run every sub-step. Default 20 (2 ms at 10 kHz).
     pub dynamics_every: u32,
     /// The card's position loop.
     pub card: CardParams,
@@ -35,7 +35,7 @@ impl Default for SimParams {
     fn default() -> Self {
         SimParams {
             substep_hz: 10_000.0,
-            dynamics_every: 10,
+            dynamics_every: 20,
             card: CardParams::default(),
             drives: [DriveParams::default(); 3],
             arm: ArmKind::Puma560,
