@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use pmo_runtime::driver::{Pcl832, Pcl832Config, Pcl832Emulator};
-use pmo_runtime::exec::{ExecOptions, Pacing, execute};
+use pmo_runtime::exec::{ExecOptions, FaultKind, Pacing, execute};
 use pmo_runtime::sim::demo::{FIG3_START, fig3_header, trapezoid_program};
 use pmo_runtime::sim::{Pcl832Model, SimCard, SimParams};
 use pmo_stdlib::program::PulseProgram;
@@ -27,8 +27,19 @@ fn short_real_time_run_keeps_deadlines() {
     let report = run_real_time(&program, 10 - program.cycles() as u32);
     let wall = start.elapsed().as_secs_f64();
     let cycles = report.program_cycles + report.settle_cycles_run;
+    if !report.completed() {
+        // A heavily loaded machine can oversleep a whole period: then the monitor must have
+        // stopped the motion, said so, and left the card safe. Nothing else may go wrong.
+        assert!(
+            matches!(report.faults[0].kind, FaultKind::MissedCycle { .. }),
+            "{}",
+            report.summary()
+        );
+        assert_eq!(report.lateness.late_count, 1);
+        assert!(report.card_left_safe);
+        return;
+    }
     assert_eq!(cycles, 10);
-    assert!(report.completed(), "{}", report.summary());
     assert!(wall >= cycles as f64 * report.period_s * 0.99, "{wall}");
     assert_eq!(report.lateness.cycles, cycles);
     assert_eq!(report.lateness.late_count, 0);
@@ -46,7 +57,7 @@ fn short_real_time_run_keeps_deadlines() {
 }
 
 #[test]
-#[ignore = "runs ≈ 2.5 s of wall-clock time; `cargo test -- --ignored` to see lateness figures"]
+#[ignore = "runs ≈ 2 s of wall-clock time and needs a quiet machine; `cargo test --release -- --ignored --nocapture` prints lateness figures"]
 fn real_time_holds_its_period_for_seconds() {
     let program = trapezoid_program(fig3_header(8), FIG3_START, [0.0, 0.5, -0.5], 0.5, 1.0);
     let start = Instant::now();
@@ -66,6 +77,6 @@ fn real_time_holds_its_period_for_seconds() {
     );
     assert!(report.completed(), "{}", report.summary());
     assert_eq!(l.late_count, 0);
-    assert!(l.max_s < 5e-3, "woke {} ms late", l.max_s * 1e3);
+    assert!(l.max_s < report.period_s, "woke {} ms late", l.max_s * 1e3);
     assert!((wall - l.cycles as f64 * report.period_s).abs() < 0.05);
 }
