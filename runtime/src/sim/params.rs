@@ -109,10 +109,12 @@ pub struct DriveParams {
     /// (12A8: 20–80 VDC supply; the PUMA's motors are ≈ 40 V machines).
     pub bus_voltage: f64,
     /// Motor torque constant Kt (N·m/A); back-EMF constant Ke = Kt in SI units. Assumption:
-    /// 0.22 N·m/A, within the 0.19–0.26 N·m/A reported for PUMA 560 joints 1–3 motors
-    /// (Armstrong, Khatib & Burdick 1986; Corke's toolbox).
+    /// 0.22 N·m/A, the order of magnitude published for the PUMA 560's joint 1–3 motors
+    /// (≈ 0.2–0.26 N·m/A in Armstrong, Khatib & Burdick 1986 and the models built on it); not
+    /// checked against the papers' tables here.
     pub torque_constant: f64,
-    /// Armature resistance (Ω). Assumption: 1.6 Ω (PUMA joint 1–3 motors, Corke's toolbox notes).
+    /// Armature resistance (Ω). Assumption: 1.6 Ω, typical of a 40 V, ≈ 0.2 N·m/A brush motor of
+    /// the PUMA's size; no datasheet was found. It only matters near the voltage limit.
     pub armature_resistance: f64,
     /// Armature inductance (H). Not integrated: the amplifier's internal current loop makes the
     /// current follow its command far faster than the velocity loop (quasi-static electrical
