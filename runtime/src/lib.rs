@@ -9,3 +9,4 @@ pub mod compile;
 pub mod diagnostics;
 pub mod session;
 pub mod cli;
+pub mod plots;

@@ -1,0 +1,181 @@
+//! The plots `pmo run` writes (DESIGN.md §5), after the paper's figures:
+//! the wrist-centre path (Fig. 3), θ2(t) and θ3(t) (Figs 4–5), pulses per
+//! cycle per axis (Figs 6–7), plus the following error and the path speed.
+//!
+//! Each figure is drawn once per backend: always SVG, and PNG when asked. The
+//! inputs are the compiled [`PulseProgram`] (the plan) and, when something was
+//! executed, a [`RunTrace`] (what happened); the caller adapts the card's or
+//! the simulator's record to it.
+
+mod following_error;
+mod joints;
+mod path;
+mod pulses;
+mod series;
+mod speed;
+mod style;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use pmo_stdlib::kinematics::Puma560;
+use pmo_stdlib::program::PulseProgram;
+use std::path::{Path, PathBuf};
+
+pub use style::ERROR_COUNTER_LIMIT;
+
+/// What was executed, if anything. `None` fields give plan-only plots.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunTrace<'a> {
+    /// Measured or simulated θ1..θ3 (rad) at the end of each cycle: entry `k`
+    /// belongs with `program.trajectory[k + 1]`.
+    pub actual_q: Option<&'a [[f64; 3]]>,
+    /// The card's error counter per card axis (index = axis − 1) at the end of
+    /// each cycle, pulses.
+    pub following_error: Option<&'a [[i32; 3]]>,
+}
+
+/// Where and how to write the plots.
+#[derive(Debug, Clone)]
+pub struct PlotOptions {
+    /// Folder for the files; created when missing.
+    pub dir: PathBuf,
+    /// Also write a PNG beside each SVG.
+    pub png: bool,
+    /// Shown in every figure's title, e.g. the script's file name.
+    pub title: String,
+}
+
+/// Why the plots could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    #[error("cannot write plots to {}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("drawing {} failed: {message}", path.display())]
+    Drawing { path: PathBuf, message: String },
+    #[error(
+        "no font for the plots' text: fontconfig found none of {tried}; \
+         install a TrueType font (Debian: `apt-get install fonts-dejavu-core`)"
+    )]
+    NoFont { tried: String },
+}
+
+/// A drawing failure inside one figure; the dispatcher adds the file name.
+#[derive(Debug)]
+pub(crate) struct DrawError(String);
+
+impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for DrawError {
+    fn from(e: DrawingAreaErrorKind<E>) -> Self {
+        DrawError(e.to_string())
+    }
+}
+
+pub(crate) type DrawResult = Result<(), DrawError>;
+
+/// Writes the figures for `program` (and `trace`, if anything ran) into
+/// `opts.dir`: `path`, `joints`, `pulses`, `speed` (when the program has a
+/// path move) and `following_error` (when the trace has one), as `.svg` and,
+/// with `opts.png`, `.png`. Returns the files written, in that order.
+pub fn write_plots(
+    program: &PulseProgram,
+    kinematics: &Puma560,
+    trace: &RunTrace,
+    opts: &PlotOptions,
+) -> Result<Vec<PathBuf>, PlotError> {
+    std::fs::create_dir_all(&opts.dir).map_err(|source| PlotError::Io {
+        path: opts.dir.clone(),
+        source,
+    })?;
+    let font = style::Fonts::find()?;
+    let data = series::Series::new(program, kinematics, trace);
+    let ctx = style::Context {
+        title: &opts.title,
+        font,
+    };
+
+    let mut figures: Vec<(&str, (u32, u32), Figure)> = vec![
+        ("path", path::size(&data), Figure::Path),
+        ("joints", joints::size(&data), Figure::Joints),
+        ("pulses", pulses::size(&data), Figure::Pulses),
+    ];
+    if data.following_error.is_some() {
+        figures.push((
+            "following_error",
+            following_error::size(&data),
+            Figure::FollowingError,
+        ));
+    }
+    if !data.speed.is_empty() {
+        figures.push(("speed", speed::size(&data), Figure::Speed));
+    }
+
+    let mut written = Vec::new();
+    for (name, size, figure) in figures {
+        let svg = opts.dir.join(format!("{name}.svg"));
+        {
+            let root = SVGBackend::new(&svg, size).into_drawing_area();
+            draw_file(&svg, &root, figure, &data, &ctx)?;
+        }
+        check_written(&svg)?;
+        written.push(svg);
+        if opts.png {
+            let png = opts.dir.join(format!("{name}.png"));
+            {
+                let root = BitMapBackend::new(&png, size).into_drawing_area();
+                draw_file(&png, &root, figure, &data, &ctx)?;
+            }
+            check_written(&png)?;
+            written.push(png);
+        }
+    }
+    Ok(written)
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Figure {
+    Path,
+    Joints,
+    Pulses,
+    FollowingError,
+    Speed,
+}
+
+fn draw_file<DB: DrawingBackend>(
+    file: &Path,
+    root: &DrawingArea<DB, Shift>,
+    figure: Figure,
+    data: &series::Series,
+    ctx: &style::Context,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let drawn = root
+        .fill(&WHITE)
+        .map_err(DrawError::from)
+        .and_then(|()| match figure {
+            Figure::Path => path::draw(root, data, ctx),
+            Figure::Joints => joints::draw(root, data, ctx),
+            Figure::Pulses => pulses::draw(root, data, ctx),
+            Figure::FollowingError => following_error::draw(root, data, ctx),
+            Figure::Speed => speed::draw(root, data, ctx),
+        })
+        .and_then(|()| root.present().map_err(DrawError::from));
+    drawn.map_err(|DrawError(message)| PlotError::Drawing {
+        path: file.to_path_buf(),
+        message,
+    })
+}
+
+/// Backends report some write failures only by leaving no file behind.
+fn check_written(file: &Path) -> Result<(), PlotError> {
+    std::fs::metadata(file)
+        .map(|_| ())
+        .map_err(|source| PlotError::Io {
+            path: file.to_path_buf(),
+            source,
+        })
+}

@@ -1,0 +1,260 @@
+//! The numbers the figures draw, derived once from the program and the trace.
+
+use super::RunTrace;
+use pmo_stdlib::kinematics::Puma560;
+use pmo_stdlib::program::{AXES, ProfileKind, PulseProgram};
+
+/// One move's place on the time axis.
+#[derive(Debug, Clone)]
+pub struct MoveSpan {
+    pub profile: ProfileKind,
+    /// Trajectory samples of the move: `first..=last`.
+    pub first: usize,
+    pub last: usize,
+    pub start_t: f64,
+    pub end_t: f64,
+}
+
+/// The path speed along one path move: (λ mm, dλ/dt mm/s) per cycle.
+#[derive(Debug, Clone)]
+pub struct SpeedCurve {
+    pub index: usize,
+    pub profile: ProfileKind,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Everything the figures need, in plot units (s, deg, mm, pulses).
+#[derive(Debug, Clone)]
+pub struct Series {
+    pub period_s: f64,
+    pub cycles: usize,
+    pub max_pulses: u32,
+    /// Planned sample times, s (cycle 0 and the end of every cycle).
+    pub t: Vec<f64>,
+    /// Planned θ1..θ3, degrees, at `t`.
+    pub planned_deg: Vec<[f64; 3]>,
+    /// Executed θ1..θ3, degrees, with the times they belong to (starting at the
+    /// planned start, where execution starts).
+    pub actual: Option<Vec<(f64, [f64; 3])>>,
+    /// Planned wrist centre, mm (x, y, z), at `t`.
+    pub planned_wc: Vec<[f64; 3]>,
+    /// Executed wrist centre, mm.
+    pub actual_wc: Option<Vec<[f64; 3]>>,
+    /// Joints (0-based) whose planned or executed angle changes.
+    pub moving_joints: Vec<usize>,
+    /// Card axes in use (0-based), in card-axis order, and the joint each drives (1-based).
+    pub axes: Vec<(usize, u8)>,
+    /// Pulses per cycle per card axis (index = axis − 1).
+    pub pulses: Vec<[i32; AXES]>,
+    /// Error counter per card axis per cycle, with the cycle-end times.
+    pub following_error: Option<Vec<(f64, [i32; AXES])>>,
+    pub moves: Vec<MoveSpan>,
+    pub speed: Vec<SpeedCurve>,
+}
+
+/// Angles that differ by less than this (rad) count as not moving.
+const STILL_RAD: f64 = 1e-9;
+
+impl Series {
+    pub fn new(program: &PulseProgram, kinematics: &Puma560, trace: &RunTrace) -> Self {
+        let period_s = program.header.period_s;
+        let pulses: Vec<[i32; AXES]> = program.pulses().collect();
+        let cycles = pulses.len();
+        let traj = &program.trajectory;
+        // The time of the end of cycle k (1-based), from the plan when it has it.
+        let cycle_end = |k: usize| traj.get(k).map_or(k as f64 * period_s, |s| s.t);
+
+        let t: Vec<f64> = traj.iter().map(|s| s.t).collect();
+        let planned_deg: Vec<[f64; 3]> = traj.iter().map(|s| s.q.map(f64::to_degrees)).collect();
+        let planned_wc: Vec<[f64; 3]> = traj.iter().map(|s| wc_mm(kinematics, &s.q)).collect();
+
+        let actual_rad: Option<Vec<(f64, [f64; 3])>> = trace.actual_q.map(|q| {
+            traj.first()
+                .map(|s| (s.t, s.q))
+                .into_iter()
+                .chain(q.iter().enumerate().map(|(k, q)| (cycle_end(k + 1), *q)))
+                .collect()
+        });
+        let actual_wc = actual_rad
+            .as_ref()
+            .map(|a| a.iter().map(|(_, q)| wc_mm(kinematics, q)).collect());
+        let actual = actual_rad.as_ref().map(|a| {
+            a.iter()
+                .map(|(t, q)| (*t, q.map(f64::to_degrees)))
+                .collect()
+        });
+
+        let moving_joints = (0..3)
+            .filter(|&j| {
+                let planned = traj.iter().map(|s| s.q[j]);
+                let executed = actual_rad.iter().flatten().map(|(_, q)| q[j]);
+                spread(planned.chain(executed)) > STILL_RAD
+            })
+            .collect();
+
+        let mut axes: Vec<(usize, u8)> = program
+            .header
+            .axes
+            .iter()
+            .filter(|a| (1..=AXES as u8).contains(&a.axis))
+            .map(|a| (usize::from(a.axis - 1), a.joint))
+            .collect();
+        if axes.is_empty() {
+            axes = (0..AXES)
+                .filter(|&a| pulses.iter().any(|p| p[a] != 0))
+                .map(|a| (a, 0))
+                .collect();
+        }
+
+        let following_error = trace.following_error.map(|e| {
+            e.iter()
+                .enumerate()
+                .map(|(k, e)| (cycle_end(k + 1), *e))
+                .collect()
+        });
+
+        let moves = program
+            .moves
+            .iter()
+            .map(|m| MoveSpan {
+                profile: m.profile,
+                first: m.start_cycle as usize,
+                last: (m.start_cycle + m.cycles) as usize,
+                start_t: cycle_end(m.start_cycle as usize),
+                end_t: cycle_end((m.start_cycle + m.cycles) as usize),
+            })
+            .collect();
+
+        let speed = speed_curves(program);
+
+        Series {
+            period_s,
+            cycles,
+            max_pulses: program.header.max_pulses_per_cycle,
+            t,
+            planned_deg,
+            actual,
+            planned_wc,
+            actual_wc,
+            moving_joints,
+            axes,
+            pulses,
+            following_error,
+            moves,
+            speed,
+        }
+    }
+
+    /// Whether joint 1 moves, so that the path leaves a vertical plane.
+    pub fn is_spatial(&self) -> bool {
+        self.moving_joints.contains(&0)
+    }
+
+    /// The joints to draw θ(t) for: those that move, else θ2 and θ3.
+    pub fn plotted_joints(&self) -> Vec<usize> {
+        if self.moving_joints.is_empty() {
+            vec![1, 2]
+        } else {
+            self.moving_joints.clone()
+        }
+    }
+
+    /// Time span of the program and of what was executed (settling included), s.
+    pub fn time_range(&self) -> (f64, f64) {
+        let first = self.t.first().copied().unwrap_or(0.0);
+        let executed = self.actual.iter().flatten().map(|(t, _)| *t);
+        let errors = self.following_error.iter().flatten().map(|(t, _)| *t);
+        let last = self
+            .t
+            .iter()
+            .copied()
+            .chain(executed)
+            .chain(errors)
+            .filter(|t| t.is_finite())
+            .fold(first + self.cycles as f64 * self.period_s, f64::max);
+        (first, last)
+    }
+
+    /// Short description of the moves' profiles for titles, e.g. "goto + cruise".
+    pub fn profiles(&self) -> String {
+        let mut names: Vec<&str> = Vec::new();
+        for m in &self.moves {
+            if names.last() != Some(&m.profile.name()) {
+                names.push(m.profile.name());
+            }
+        }
+        if names.is_empty() {
+            "no moves".into()
+        } else {
+            names.join(" + ")
+        }
+    }
+}
+
+fn wc_mm(kinematics: &Puma560, q: &[f64; 3]) -> [f64; 3] {
+    let p = kinematics.wrist_centre(q);
+    [p.x * 1e3, p.y * 1e3, p.z * 1e3]
+}
+
+fn spread(values: impl Iterator<Item = f64>) -> f64 {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if hi >= lo { hi - lo } else { 0.0 }
+}
+
+pub fn is_path_move(profile: ProfileKind) -> bool {
+    matches!(
+        profile,
+        ProfileKind::Cruise
+            | ProfileKind::TimeOptimal
+            | ProfileKind::ConstantEnergy
+            | ProfileKind::Speed
+    )
+}
+
+/// dλ/dt by finite differences over consecutive samples of each path move.
+fn speed_curves(program: &PulseProgram) -> Vec<SpeedCurve> {
+    let traj = &program.trajectory;
+    let mut curves = Vec::new();
+    for (index, m) in program.moves.iter().enumerate() {
+        if !is_path_move(m.profile) {
+            continue;
+        }
+        let first = m.start_cycle as usize;
+        let last = ((m.start_cycle + m.cycles) as usize).min(traj.len().saturating_sub(1));
+        let mut points = Vec::new();
+        for k in first + 1..=last {
+            let (a, b) = (&traj[k - 1], &traj[k]);
+            // The move's first sample ends the move before it; there the
+            // robot is at this path's start, λ = 0.
+            let la = if k == first + 1 {
+                0.0
+            } else {
+                a.lambda.unwrap_or(0.0)
+            };
+            let Some(lb) = b.lambda else { continue };
+            let dt = if b.t > a.t {
+                b.t - a.t
+            } else {
+                program.header.period_s
+            };
+            if dt > 0.0 && lb >= la {
+                let v = (lb - la) / dt;
+                if v.is_finite() {
+                    points.push((0.5 * (la + lb) * 1e3, v * 1e3));
+                }
+            }
+        }
+        if !points.is_empty() {
+            curves.push(SpeedCurve {
+                index: index + 1,
+                profile: m.profile,
+                points,
+            });
+        }
+    }
+    curves
+}
