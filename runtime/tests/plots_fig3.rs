@@ -205,7 +205,7 @@ fn unwritable_dir_is_an_io_error() {
     let _ = std::fs::remove_file(&dir);
 }
 
-/// Writes the README's plan-only pictures: `PMO_PLOTS_DOCS=1 cargo test -p
+/// Writes the README's plan-only pictures into docs/img: `cargo test -p
 /// pmo-runtime --test plots_fig3 -- --ignored`.
 #[test]
 #[ignore = "writes docs/img; run by hand"]

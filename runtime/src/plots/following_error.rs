@@ -43,16 +43,17 @@ where
             &data.profiles(),
         ),
     )?;
-    let x = style::padded(Some(data.time_range()), 0.0, 2.0 * data.period_s.max(1e-3));
+    let x = style::time_axis(data.time_range(), 2.0 * data.period_s.max(1e-3));
+    let b = style::bounds(
+        errors
+            .iter()
+            .flat_map(|(_, e)| axes.iter().map(|&a| f64::from(e[a])))
+            .chain([0.0]),
+    );
     let b = if near {
-        style::bounds([-limit, limit])
+        style::union(b, Some((-limit, limit)))
     } else {
-        style::bounds(
-            errors
-                .iter()
-                .flat_map(|(_, e)| axes.iter().map(|&a| f64::from(e[a])))
-                .chain([0.0]),
-        )
+        b
     };
     let y = style::padded(b, 0.08, 4.0);
     let mut chart = style::chart(&area, x, y, None)?;

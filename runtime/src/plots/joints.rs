@@ -27,7 +27,7 @@ where
     let joints = data.plotted_joints();
     let area = ctx.titled(root, &ctx.heading("Joint angles", &data.profiles()))?;
     let panels = area.split_evenly((joints.len(), 1));
-    let x = style::padded(Some(data.time_range()), 0.0, 2.0 * data.period_s.max(1e-3));
+    let x = style::time_axis(data.time_range(), 2.0 * data.period_s.max(1e-3));
     for (n, (&j, panel)) in joints.iter().zip(&panels).enumerate() {
         let name = format!("θ{}", j + 1);
         let planned: Vec<(f64, f64)> = data

@@ -46,7 +46,7 @@ where
         return Ok(());
     }
     let panels = area.split_evenly((data.axes.len(), 1));
-    let x = style::padded(Some(data.time_range()), 0.0, 2.0 * data.period_s.max(1e-3));
+    let x = style::time_axis(data.time_range(), 2.0 * data.period_s.max(1e-3));
     let t_of = |k: usize| data.t.get(k).copied().unwrap_or(k as f64 * data.period_s);
     let max = f64::from(data.max_pulses);
     for (n, (&(axis, joint), panel)) in data.axes.iter().zip(&panels).enumerate() {
@@ -69,7 +69,7 @@ where
         let near = max > 0.0 && f64::from(peak) >= NEAR_LIMIT * max;
         let mut b = style::bounds(steps.iter().map(|p| p.1).chain([0.0]));
         if near {
-            b = style::bounds([-max, max]);
+            b = style::union(b, Some((-max, max)));
         }
         let y = style::padded(b, 0.08, 10.0);
 

@@ -159,6 +159,20 @@ pub fn padded(bounds: Option<(f64, f64)>, frac: f64, min_span: f64) -> (f64, f64
     }
 }
 
+/// The time axis: the span given, or one of `min_span` from its start.
+pub fn time_axis((lo, hi): (f64, f64), min_span: f64) -> (f64, f64) {
+    if hi - lo < min_span {
+        (lo, lo + min_span)
+    } else {
+        (lo, hi)
+    }
+}
+
+/// The union of two optional bounds.
+pub fn union(a: Option<(f64, f64)>, b: Option<(f64, f64)>) -> Option<(f64, f64)> {
+    bounds(a.into_iter().chain(b).flat_map(|(lo, hi)| [lo, hi]))
+}
+
 /// A 2-D chart of `x` × `y` in `area` with the shared margins.
 pub fn chart<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
