@@ -1,0 +1,47 @@
+//! A session keeps state between statements; a failed statement leaves it as it was.
+
+use pmo_runtime::engine::PmoEngine;
+use pmo_runtime::session::Session;
+
+const SETUP: &str = "robot puma560 {
+    joint 2 { vmax 0.5 rad/s; amax 1 rad/s^2; }
+    joint 3 { vmax 0.5 rad/s; amax 1 rad/s^2; }
+}";
+
+#[test]
+fn variables_functions_and_paths_persist() {
+    let mut s = Session::new(&PmoEngine::new());
+    s.run(SETUP).unwrap();
+    s.run("let r = 250 mm;").unwrap();
+    s.run("fn twice(x) { 2 * x }").unwrap();
+    let v = s.run("twice(r) == 500 mm").unwrap().value;
+    assert!(v.as_bool().unwrap());
+    s.run("path p { from (300 mm, 300 mm); line to (300 mm + r, 300 mm); }").unwrap();
+    s.run("goto p.start;").unwrap();
+    s.run("move p time_optimal;").unwrap();
+    let cycles = s.program().unwrap().cycles();
+    assert!(cycles > 0);
+    // The robot is now at p.end: moving p again does not start where it is.
+    let e = s.run("move p cruise;").unwrap_err();
+    assert_eq!(e[0].code, "E0703");
+    assert_eq!(s.program().unwrap().cycles(), cycles);
+}
+
+#[test]
+fn a_failed_statement_leaves_the_session_as_it_was() {
+    let mut s = Session::new(&PmoEngine::new());
+    s.run("let a = 1; robot puma560 { elbow down; }").unwrap();
+    let e = s.run("a = 5; robot puma560 { elbow up; } let b = a + 2 s;").unwrap_err();
+    assert_eq!(e[0].code, "E0306");
+    assert_eq!(s.run("a").unwrap().value.as_int().unwrap(), 1);
+    assert!(s.run("b").is_err());
+    let elbow = s.state().lock().robot.elbow;
+    assert_eq!(elbow, pmo_stdlib::robot::Choice::Fixed(pmo_stdlib::kinematics::ElbowSide::Down));
+}
+
+#[test]
+fn the_sandbox_has_no_files() {
+    let mut s = Session::new(&PmoEngine::new());
+    let e = s.run(r#"import "std" as m;"#).unwrap_err();
+    assert!(e[0].code == "E0907" || e[0].code == "E0901", "{e:?}");
+}
