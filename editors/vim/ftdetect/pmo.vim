@@ -1,0 +1,1 @@
+au BufRead,BufNewFile *.pmo setfiletype pmo
