@@ -16,7 +16,8 @@ fn variables_functions_and_paths_persist() {
     s.run("fn twice(x) { 2 * x }").unwrap();
     let v = s.run("twice(r) == 500 mm").unwrap().value;
     assert!(v.as_bool().unwrap());
-    s.run("path p { from (300 mm, 300 mm); line to (300 mm + r, 300 mm); }").unwrap();
+    s.run("path p { from (300 mm, 300 mm); line to (300 mm + r, 300 mm); }")
+        .unwrap();
     s.run("goto p.start;").unwrap();
     s.run("move p time_optimal;").unwrap();
     let cycles = s.program().unwrap().cycles();
@@ -31,12 +32,17 @@ fn variables_functions_and_paths_persist() {
 fn a_failed_statement_leaves_the_session_as_it_was() {
     let mut s = Session::new(&PmoEngine::new());
     s.run("let a = 1; robot puma560 { elbow down; }").unwrap();
-    let e = s.run("a = 5; robot puma560 { elbow up; } let b = a + 2 s;").unwrap_err();
+    let e = s
+        .run("a = 5; robot puma560 { elbow up; } let b = a + 2 s;")
+        .unwrap_err();
     assert_eq!(e[0].code, "E0306");
     assert_eq!(s.run("a").unwrap().value.as_int().unwrap(), 1);
     assert!(s.run("b").is_err());
     let elbow = s.state().lock().robot.elbow;
-    assert_eq!(elbow, pmo_stdlib::robot::Choice::Fixed(pmo_stdlib::kinematics::ElbowSide::Down));
+    assert_eq!(
+        elbow,
+        pmo_stdlib::robot::Choice::Fixed(pmo_stdlib::kinematics::ElbowSide::Down)
+    );
 }
 
 #[test]

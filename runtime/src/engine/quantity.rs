@@ -35,9 +35,28 @@ pub fn expect(v: &Dynamic, dim: Dim, what: &str) -> Result<f64, ScriptError> {
     q.expect(dim, what).map_err(ScriptError::unit)
 }
 
-/// `__q(value, "unit")`: `value` in `unit`, in SI.
+/// `__q(value, "unit")`: `value` in `unit`, in SI. Parsed units are cached
+/// per thread: a closure evaluated at every sample would otherwise parse
+/// the same unit text thousands of times.
 fn make(value: f64, unit: &str) -> Res<Quantity> {
-    let one = parse_unit(unit).map_err(ScriptError::unit)?;
+    thread_local! {
+        static UNITS: std::cell::RefCell<std::collections::HashMap<String, Quantity>> =
+            std::cell::RefCell::new(std::collections::HashMap::new());
+    }
+    let cached = UNITS.with(|u| u.borrow().get(unit).copied());
+    let one = match cached {
+        Some(q) => q,
+        None => {
+            let q = parse_unit(unit).map_err(ScriptError::unit)?;
+            UNITS.with(|u| {
+                let mut u = u.borrow_mut();
+                if u.len() < 512 {
+                    u.insert(unit.to_string(), q);
+                }
+            });
+            q
+        }
+    };
     Ok(Quantity::new(value * one.value, one.dim))
 }
 
