@@ -73,13 +73,49 @@ fn compile_csv_to_file() {
 }
 
 #[test]
-fn run_prints_the_summary_and_says_nothing_ran() {
-    let (code, out, err) = pmo(&["run", &example("fig3.pmo")]);
+fn run_executes_fig3_on_the_simulator_and_writes_the_plots() {
+    let plots = std::env::temp_dir().join(format!("pmo-cli-plots-{}", std::process::id()));
+    let dir = plots.display().to_string();
+    let (code, out, err) = pmo(&["run", &example("fig3.pmo"), "--plots", &dir]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("446"), "{out}");
     assert!(out.contains("14.8444 ms"), "{out}");
     assert!(out.contains("dominant joint"), "{out}");
-    assert!(out.contains("nothing was executed"), "{out}");
+    assert!(
+        out.contains("executed     on the simulator: 446 of 446 cycles"),
+        "{out}"
+    );
+    assert!(out.contains("after settling 0"), "{out}");
+    for f in [
+        "path.svg",
+        "joints.svg",
+        "pulses.svg",
+        "following_error.svg",
+        "speed.svg",
+    ] {
+        assert!(plots.join(f).exists(), "{f} missing: {out}");
+    }
+    // The JSON report carries the same figures for tools.
+    let (code, out, _) = pmo(&["run", &example("fig3.pmo"), "--no-plots", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["execution"]["outcome"], "completed");
+    assert_eq!(v["execution"]["program_cycles"], 446);
+    assert!(v["execution"]["axes"][0]["max_abs_error"].as_u64().unwrap() < 2047);
+}
+
+#[test]
+fn a_run_that_faults_is_3_and_says_why() {
+    // Gain 0: the axis never follows, the executor stops on the following-error limit.
+    let f = temp(
+        "gain0.pmo",
+        include_str!("../../examples/fig3.pmo")
+            .replace("gain 8; }\n    axis 3", "gain 0; }\n    axis 3")
+            .as_bytes(),
+    );
+    let (code, out, err) = pmo(&["run", &f, "--no-plots"]);
+    assert_eq!(code, 3, "{out}{err}");
+    assert!(out.contains("fault"), "{out}");
 }
 
 #[test]

@@ -46,8 +46,30 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Format::Json)]
         format: Format,
     },
-    /// Compile a script and print its summary (execution comes next).
-    Run { file: PathBuf },
+    /// Compile a script, execute it (simulator by default), report and plot.
+    ///
+    /// Exit code 3: the program compiled but its execution stopped on a fault.
+    Run {
+        file: PathBuf,
+        /// Where to execute.
+        #[arg(long, value_enum, default_value_t = run::Target::Sim)]
+        card: run::Target,
+        /// I/O base address of the real card (hexadecimal with 0x).
+        #[arg(long, default_value = "0x240", value_parser = parse_port)]
+        base: u16,
+        /// Folder for the plots (default: `<script>-plots/` next to the script).
+        #[arg(long)]
+        plots: Option<PathBuf>,
+        /// Do not write plots.
+        #[arg(long)]
+        no_plots: bool,
+        /// Also write PNG files beside the SVG plots.
+        #[arg(long)]
+        png: bool,
+        /// Print the summary and the execution report as JSON.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -87,8 +109,35 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
             output,
             format,
         } => compile::run(&file, output.as_deref(), format, out),
-        Command::Run { file } => run::run(&file, out),
+        Command::Run {
+            file,
+            card,
+            base,
+            plots,
+            no_plots,
+            png,
+            json,
+        } => {
+            let options = run::RunOptions {
+                target: card,
+                base,
+                plots,
+                no_plots,
+                png,
+                json,
+            };
+            run::run(&file, &options, out)
+        }
     }
+}
+
+/// A port address as `0x240` or `576`.
+fn parse_port(text: &str) -> Result<u16, String> {
+    let parsed = match text.strip_prefix("0x").or_else(|| text.strip_prefix("0X")) {
+        Some(hex) => u16::from_str_radix(hex, 16),
+        None => text.parse(),
+    };
+    parsed.map_err(|_| format!("`{text}` is not a port address (e.g. 0x240)"))
 }
 
 /// The process entry: real arguments, real terminal.

@@ -1,22 +1,202 @@
-//! `pmo run FILE`: compile and print the summary (DESIGN.md §5).
+//! `pmo run FILE`: compile, execute on the simulator (default) or the real
+//! PCL-832, report how well the arm followed, and write the plots.
 //!
-//! Execution on the simulator comes next; it goes here, after the compile,
-//! so that nothing that failed a check is ever executed.
+//! Execution comes strictly after a successful compile, so nothing that
+//! failed a check is ever sent to a card; the executor checks the program
+//! once more against the card before the first write.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
-use super::{Output, compile_file};
+use super::{EXIT_USAGE, Output, compile_file};
 use crate::compile::Summary;
+use crate::driver::Pcl832Config;
+use crate::exec::{self, ExecOptions, ExecutionReport, Pacing};
+use crate::plots::{self, PlotOptions, RunTrace};
+use crate::sim::SimParams;
+use pmo_stdlib::kinematics::Puma560;
+use pmo_stdlib::program::PulseProgram;
 
-pub fn run(path: &Path, out: &mut Output) -> i32 {
-    let (_, c) = match compile_file(path, out) {
+/// Exit code: the program compiled but its execution stopped on a fault.
+pub const EXIT_FAULT: i32 = 3;
+
+/// Where `pmo run` executes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Target {
+    /// The simulator of card, servos and arm (fast mode).
+    Sim,
+    /// The real Advantech PCL-832 through /dev/port (real time).
+    Pcl832,
+}
+
+/// What `pmo run` was asked to do besides executing.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub target: Target,
+    /// I/O base of the real card.
+    pub base: u16,
+    /// Folder for the plots; `None`: `<script>-plots/` next to the script.
+    pub plots: Option<PathBuf>,
+    pub no_plots: bool,
+    pub png: bool,
+    pub json: bool,
+}
+
+pub fn run(path: &Path, options: &RunOptions, out: &mut Output) -> i32 {
+    let (_, compiled) = match compile_file(path, out) {
         Ok(c) => c,
         Err(code) => return code,
     };
-    out.stdout
-        .push_str(&format!("{}: compiled\n", path.display()));
-    out.stdout.push_str(&Summary::of(&c.program).to_text());
-    out.stdout
-        .push_str("nothing was executed: simulator execution is not wired into `pmo run` yet\n");
-    0
+    let program = &compiled.program;
+    let summary = Summary::of(program);
+    let report = match execute(program, options) {
+        Ok(r) => r,
+        Err(message) => {
+            out.stderr.push_str(&format!("error: {message}\n"));
+            return EXIT_USAGE;
+        }
+    };
+    let plot_files = if options.no_plots {
+        Ok(Vec::new())
+    } else {
+        write_plots(path, program, &report, options)
+    };
+    if options.json {
+        let files: Vec<String> = plot_files
+            .as_ref()
+            .map(|f| f.iter().map(|p| p.display().to_string()).collect())
+            .unwrap_or_default();
+        let mut execution = serde_json::to_value(&report).unwrap_or_default();
+        if let Some(map) = execution.as_object_mut() {
+            map.remove("traces"); // per-cycle traces belong in the plots, not the summary
+        }
+        let json =
+            serde_json::json!({ "summary": summary, "execution": execution, "plots": files });
+        out.stdout
+            .push_str(&serde_json::to_string_pretty(&json).unwrap_or_default());
+        out.stdout.push('\n');
+    } else {
+        out.stdout
+            .push_str(&format!("{}: compiled\n", path.display()));
+        out.stdout.push_str(&summary.to_text());
+        out.stdout
+            .push_str(&execution_text(&report, options.target));
+        if let Ok(files) = &plot_files
+            && let Some(first) = files.first()
+        {
+            let dir = first.parent().unwrap_or(Path::new("."));
+            out.stdout.push_str(&format!(
+                "plots        {} files in {}\n",
+                files.len(),
+                dir.display()
+            ));
+        }
+    }
+    if let Err(e) = &plot_files {
+        out.stderr
+            .push_str(&format!("error: the plots could not be written: {e}\n"));
+    }
+    if report.completed() { 0 } else { EXIT_FAULT }
+}
+
+fn execute(program: &PulseProgram, options: &RunOptions) -> Result<ExecutionReport, String> {
+    let interrupt = Arc::new(AtomicBool::new(false));
+    let flag = interrupt.clone();
+    // Ctrl-C stops the motion at the next cycle and leaves the card safe; a
+    // second handler cannot be installed (embedding), which is not an error.
+    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::SeqCst));
+    match options.target {
+        Target::Sim => {
+            let opts = ExecOptions {
+                interrupt: Some(interrupt),
+                ..ExecOptions::default()
+            };
+            exec::simulate(program, SimParams::default(), &opts).map_err(|e| e.to_string())
+        }
+        Target::Pcl832 => {
+            let opts = ExecOptions {
+                pacing: Pacing::RealTime,
+                interrupt: Some(interrupt),
+                ..ExecOptions::default()
+            };
+            let config = Pcl832Config {
+                base: options.base,
+                ..Pcl832Config::default()
+            };
+            exec::run_on_pcl832(program, config, &opts).map_err(|e| e.to_string())
+        }
+    }
+}
+
+fn execution_text(report: &ExecutionReport, target: Target) -> String {
+    let mut s = String::new();
+    let on = match target {
+        Target::Sim => "the simulator",
+        Target::Pcl832 => "the PCL-832",
+    };
+    s.push_str(&format!(
+        "executed     on {on}: {} of {} cycles, {:.3} s, then {} settling cycles\n",
+        report.cycles_run.min(report.program_cycles),
+        report.program_cycles,
+        report.executed_time_s,
+        report.settle_cycles_run
+    ));
+    for a in &report.axes {
+        s.push_str(&format!(
+            "axis {} (joint {})  following error max {} pulses, RMS {:.1}, after settling {}\n",
+            a.axis, a.joint, a.max_abs_error, a.rms_error, a.final_error
+        ));
+    }
+    if target == Target::Pcl832 {
+        let l = &report.lateness;
+        s.push_str(&format!(
+            "lateness     max {:.3} ms, mean {:.3} ms, {} late of {} cycles\n",
+            l.max_s * 1e3,
+            l.mean_s * 1e3,
+            l.late_count,
+            l.cycles
+        ));
+    }
+    for f in &report.faults {
+        s.push_str(&format!("fault        {f}\n"));
+    }
+    s.push_str(&format!("result       {}\n", report.summary()));
+    s
+}
+
+fn write_plots(
+    script: &Path,
+    program: &PulseProgram,
+    report: &ExecutionReport,
+    options: &RunOptions,
+) -> Result<Vec<PathBuf>, plots::PlotError> {
+    let dir = options
+        .plots
+        .clone()
+        .unwrap_or_else(|| default_plot_dir(script));
+    let title = script
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let trace = RunTrace {
+        actual_q: Some(&report.traces.joint_angles),
+        following_error: Some(&report.traces.error),
+    };
+    let opts = PlotOptions {
+        dir,
+        png: options.png,
+        title,
+    };
+    // The runtime has no DH override yet, so the plan used Table 1.
+    plots::write_plots(program, &Puma560::default(), &trace, &opts)
+}
+
+/// `examples/fig3.pmo` → `examples/fig3-plots/`.
+fn default_plot_dir(script: &Path) -> PathBuf {
+    let stem = script
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "pmo".into());
+    script.with_file_name(format!("{stem}-plots"))
 }

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// How an execution ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "outcome")]
+#[serde(rename_all = "snake_case")]
 pub enum Outcome {
     /// Every program cycle and the settling phase ran.
     Completed,
