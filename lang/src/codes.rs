@@ -138,6 +138,8 @@ codes! {
         help "a unit is names joined by `/` or `*`, each with an optional `^n`, written without spaces: `rad/s^2`";
     NON_FINITE = "E0308" "non-finite" Error,
         "{0}";
+    SETTING_OUT_OF_RANGE = "E0309" "setting-out-of-range" Error,
+        "{0}";
 
     // E04xx names
     RESERVED_NAME = "E0401" "reserved-name" Error,

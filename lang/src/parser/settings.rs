@@ -59,7 +59,8 @@ pub const ROBOT: BlockSpec = BlockSpec {
     settings: &[
         SettingSpec {
             name: "plane",
-            shape: ValueShape::AxisAssign(&["x", "y", "z"]),
+            // Only the plane x = −d2 (joint 1 fixed at 90°) is a planar workspace.
+            shape: ValueShape::AxisAssign(&["x"]),
             example: "plane x = -149.09 mm;",
         },
         SettingSpec {

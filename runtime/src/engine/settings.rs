@@ -6,7 +6,7 @@
 //! card can do, encoder > 0) when it is set, so the error points at the
 //! setting's statement.
 
-use pmo_stdlib::dda::DdaClock;
+use pmo_stdlib::dda::{DdaClock, PCL832_MAX_PULSES};
 use pmo_stdlib::kinematics::{Arm, ElbowSide};
 use pmo_stdlib::program::AxisHeader;
 use pmo_stdlib::robot::Choice;
@@ -22,7 +22,8 @@ use super::state::{MotionState, StateHandle};
 
 pub const ROBOT_SETTINGS: &[&str] = &["plane_x", "elbow", "arm", "resolution", "home"];
 pub const JOINT_SETTINGS: &[&str] = &["vmax", "amax", "min", "max"];
-pub const CARD_SETTINGS: &[&str] = &["dda", "base"];
+pub const CARD_SETTINGS: &[&str] = &["dda", "base", "max_pulses"];
+pub const DH_SETTINGS: &[&str] = &["a", "d", "alpha"];
 pub const AXIS_SETTINGS: &[&str] = &["joint", "gear", "encoder", "gain", "invert"];
 
 fn unknown(kind: &str, name: &str, known: &[&str]) -> ScriptError {
@@ -54,8 +55,9 @@ fn edit_distance(a: &str, b: &str) -> usize {
     row[b.len()]
 }
 
+/// A setting whose value has the right kind but is outside what the robot or card can do.
 fn range(message: impl Into<String>) -> ScriptError {
-    ScriptError::say(&codes::SCRIPT_ERROR, message)
+    ScriptError::say(&codes::SETTING_OUT_OF_RANGE, message)
 }
 
 /// A whole number in `lo..=hi`, given as an integer or an integral dimensionless quantity.
@@ -196,6 +198,25 @@ fn joint_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(),
     Ok(())
 }
 
+/// `dh N { a E; d E; alpha E; }`: one row of the Denavit–Hartenberg table
+/// (Table 1 by default). The closed-form inverse kinematics assumes the PUMA's
+/// structure, so only the lengths and twists change, not the kind of joint.
+fn dh_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
+    s.check_not_started("robot")?;
+    if !(1..=6).contains(&n) {
+        return Err(out_of_range("the DH row", &n.to_string(), "1–6"));
+    }
+    let row = &mut s.robot.kinematics.dh[(n - 1) as usize];
+    let what = |w: &str| format!("{w} of DH row {n}");
+    match name {
+        "a" => row.a = expect(v, Dim::LENGTH, &what("a"))?,
+        "d" => row.d = expect(v, Dim::LENGTH, &what("d"))?,
+        "alpha" => row.alpha = expect(v, Dim::ANGLE, &what("alpha"))?,
+        other => return Err(unknown("dh", other, DH_SETTINGS)),
+    }
+    Ok(())
+}
+
 fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
     s.check_not_started("card")?;
     match name {
@@ -206,6 +227,11 @@ fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(),
             s.dda_id = Some(id);
         }
         "base" => s.base = integer(v, "the card's base address", 0, 0xFFFF)? as u16,
+        // A lower cap than the card's own 12 bits, e.g. to keep a margin on a weak axis.
+        "max_pulses" => {
+            let max = integer(v, "max_pulses", 1, i64::from(PCL832_MAX_PULSES))?;
+            s.card.max_pulses_per_cycle = max as u32;
+        }
         other => return Err(unknown("card", other, CARD_SETTINGS)),
     }
     Ok(())
@@ -320,6 +346,14 @@ pub fn register(m: &mut Module) {
                             v: Dynamic|
      -> Res<()> {
         Ok(StateHandle::with(&ctx, |s| joint_set(s, n, &name, &v)).map_err(|e| e.at(id))?)
+    });
+    reg!(m, "__dh_set", |ctx: NativeCallContext,
+                         id: i64,
+                         n: i64,
+                         name: ImmutableString,
+                         v: Dynamic|
+     -> Res<()> {
+        Ok(StateHandle::with(&ctx, |s| dh_set(s, n, &name, &v)).map_err(|e| e.at(id))?)
     });
     reg!(m, "__card", |ctx: NativeCallContext,
                        id: i64,
