@@ -64,7 +64,9 @@ impl Session {
         let ast = self.functions.merge(&ast);
         let scope_before = self.scope.clone();
         let settings_before = self.state.lock().settings_clone();
-        let started_before = self.state.lock().compiler.is_some();
+        // A statement may complete some moves and then fail: the checkpoint
+        // holds the compiler as it was, so the failed statement leaves nothing.
+        let compiler_before = self.state.lock().compiler.clone();
         match self
             .engine
             .eval_ast_with_scope::<Dynamic>(&mut self.scope, &ast)
@@ -80,10 +82,8 @@ impl Session {
             Err(e) => {
                 self.scope = scope_before;
                 let mut s = self.state.lock();
-                let compiler = s.compiler.take();
                 *s = settings_before;
-                // Keep moves made before this statement; drop a compiler this statement created.
-                s.compiler = if started_before { compiler } else { None };
+                s.compiler = compiler_before;
                 Err(vec![diagnostics::from_eval(&e, &t.map, &limits, whole)])
             }
         }

@@ -51,3 +51,21 @@ fn the_sandbox_has_no_files() {
     let e = s.run(r#"import "std" as m;"#).unwrap_err();
     assert!(e[0].code == "E0907" || e[0].code == "E0901", "{e:?}");
 }
+
+#[test]
+fn a_statement_that_moves_then_fails_leaves_no_cycles() {
+    let mut s = Session::new(&PmoEngine::new());
+    s.run("goto (400 mm, 300 mm);").unwrap();
+    let before = s.program().unwrap();
+    // The goto completes, then the unit error fails the statement.
+    let e = s
+        .run("goto (450 mm, 300 mm); let x = 1 mm + 1 s;")
+        .unwrap_err();
+    assert_eq!(e[0].code, "E0306");
+    let after = s.program().unwrap();
+    assert_eq!(after.cycles(), before.cycles());
+    assert_eq!(after.moves.len(), before.moves.len());
+    // And the robot is still where the last successful statement left it.
+    s.run("goto (400 mm, 300 mm);").unwrap();
+    assert_eq!(s.program().unwrap().moves.last().unwrap().cycles, 0);
+}

@@ -35,6 +35,10 @@ pub struct CardSetup {
 const START_TOLERANCE: f64 = 1e-5;
 
 /// Compiles moves, one at a time, into a [`PulseProgram`].
+///
+/// `Clone` so that a session can take a checkpoint before a statement that
+/// may run several moves and fail after some of them.
+#[derive(Clone)]
 pub struct MotionCompiler {
     robot: Robot,
     dynamics: Puma560Dynamics,
