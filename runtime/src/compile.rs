@@ -101,6 +101,11 @@ pub struct MoveSummary {
     pub net_pulses: [i64; AXES],
     /// (λ in metres, from joint, to joint) where the dominant joint changes.
     pub dominance_switches: Vec<(f64, u8, u8)>,
+    /// Peak |θ̇| and |θ̈| of joints 1–3 at the DDA samples (rad/s, rad/s²):
+    /// cruise does not bound acceleration during cruising, so this is where
+    /// a user sees what it reached.
+    pub peak_joint_velocity: [f64; 3],
+    pub peak_joint_acceleration: [f64; 3],
 }
 
 impl Summary {
@@ -142,6 +147,8 @@ impl Summary {
                         .iter()
                         .map(|s| (s.lambda, s.from_joint, s.to_joint))
                         .collect(),
+                    peak_joint_velocity: m.peak_joint_velocity,
+                    peak_joint_acceleration: m.peak_joint_acceleration,
                 })
                 .collect(),
         }
@@ -176,6 +183,22 @@ impl Summary {
                 m.duration_s,
                 m.cycles
             );
+            let moving: Vec<usize> = (0..3).filter(|&j| m.peak_joint_velocity[j] > 0.0).collect();
+            if !moving.is_empty() {
+                let peaks = |v: &[f64; 3], unit: &str| {
+                    moving
+                        .iter()
+                        .map(|&j| format!("θ{} {:.3} {unit}", j + 1, v[j]))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                let _ = writeln!(
+                    s,
+                    "         peak velocity {}; peak acceleration {}",
+                    peaks(&m.peak_joint_velocity, "rad/s"),
+                    peaks(&m.peak_joint_acceleration, "rad/s²")
+                );
+            }
             for (lambda, from, to) in &m.dominance_switches {
                 let _ = writeln!(
                     s,
