@@ -200,3 +200,11 @@ fn valid_soups_compile_as_rhai() {
             .unwrap_or_else(|e| panic!("{s}\n{}\n{e}", t.rhai));
     }
 }
+
+/// Found by `token_soup`: recovery at the end of an unclosed block left the
+/// parser past its last token, and the next span lookup indexed out of bounds.
+#[test]
+fn recovery_at_the_end_of_an_unclosed_block() {
+    let diags = pmo_lang::translate("robot { move \"str\" cruise max").unwrap_err();
+    assert_eq!(diags[0].code, "E0203");
+}

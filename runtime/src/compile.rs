@@ -24,6 +24,8 @@ pub struct CompileOptions {
 pub struct CompileOutput {
     pub program: PulseProgram,
     pub warnings: Vec<Diagnostic>,
+    /// The simulator's parameters with the card block's overrides.
+    pub sim: crate::sim::SimParams,
 }
 
 /// Compiles `source` with a fresh engine (see [`compile_with`] to reuse one).
@@ -44,6 +46,7 @@ pub fn compile_with(
     let mut session = Session::new(&engine);
     let out = session.run(source)?;
     let whole = pmo_lang::Span::new(0, source.len().min(1));
+    let sim = session.state().lock().sim.clone();
     let mut program = session.finish().map_err(|e| {
         vec![diagnostics::from_script_error(
             &e,
@@ -55,6 +58,7 @@ pub fn compile_with(
     Ok(CompileOutput {
         program,
         warnings: out.warnings,
+        sim,
     })
 }
 

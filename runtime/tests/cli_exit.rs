@@ -175,3 +175,24 @@ fn random_bytes_are_1() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("bytes.pmo:1:1"), "{err}");
 }
+
+#[test]
+fn the_card_block_overrides_the_simulator() {
+    // A 1 A amplifier on axis 3 cannot hold the arm against gravity: the run faults,
+    // while the same program with the default 12 A one completes.
+    let weak = include_str!("../../examples/fig3.pmo").replace(
+        "encoder 1000; gain 8; }",
+        "encoder 1000; gain 8; peak_current 1; }",
+    );
+    let f = temp("weak.pmo", weak.as_bytes());
+    let (code, out, err) = pmo(&["run", &f, "--no-plots"]);
+    assert_eq!(code, 3, "{out}{err}");
+    assert!(out.contains("on axis 3"), "{out}");
+    // The pulse program itself does not change.
+    let (_, a, _) = pmo(&["compile", &f]);
+    let (_, b, _) = pmo(&["compile", &example("fig3.pmo")]);
+    let cycles = |s: &str| {
+        serde_json::from_str::<serde_json::Value>(s).unwrap()["summary"]["cycles"].clone()
+    };
+    assert_eq!(cycles(&a), cycles(&b));
+}

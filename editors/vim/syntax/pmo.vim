@@ -14,7 +14,7 @@ syn keyword pmoProfile cruise time_optimal constant_energy speed
 syn keyword pmoArcWord radius center via
 syn keyword pmoDirection cw ccw
 syn keyword pmoClamp clamp
-syn keyword pmoSetting plane elbow arm resolution vmax amax alpha dda base max_pulses axis gear encoder gain invert
+syn keyword pmoSetting plane elbow arm resolution vmax amax alpha dda base max_pulses substep_hz dynamics_every friction_smoothing gain_divisor offset_codes dac_full_scale_v dac_bits fv_full_scale_hz fv_filter_s velocity_gain velocity_integral_s peak_current bus_voltage torque_constant armature_resistance armature_inductance axis gear encoder gain invert
 syn keyword pmoValue up down auto left right
 
 syn match   pmoNumber "\<\d[0-9_]*\(\.\d[0-9_]*\)\=\([eE][+-]\=\d\+\)\=\>"

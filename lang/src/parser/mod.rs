@@ -123,9 +123,10 @@ impl<'s> Parser<'s> {
 
     /// End of the previous token.
     pub fn prev_end(&self) -> usize {
-        self.pos
-            .checked_sub(1)
-            .map_or(0, |i| self.tokens[i].span.end)
+        // `pos` may stand past the last token after recovery at the end.
+        self.tokens[..self.pos.min(self.tokens.len())]
+            .last()
+            .map_or(0, |t| t.span.end)
     }
 
     /// "`;`", "the end of the file": what was found instead.

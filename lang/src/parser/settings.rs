@@ -107,6 +107,16 @@ pub const CARD: BlockSpec = BlockSpec {
         expr("dda", "dda 15 ms;"),
         expr("base", "base 0x240;"),
         expr("max_pulses", "max_pulses 4095;"),
+        // The simulator's card-level parameters (runtime/src/sim/params.rs).
+        expr("substep_hz", "substep_hz 10000;"),
+        expr("dynamics_every", "dynamics_every 20;"),
+        expr("friction_smoothing", "friction_smoothing 0.001;"),
+        expr("gain_divisor", "gain_divisor 8;"),
+        expr("offset_codes", "offset_codes 0;"),
+        expr("dac_full_scale_v", "dac_full_scale_v 10;"),
+        expr("dac_bits", "dac_bits 12;"),
+        expr("fv_full_scale_hz", "fv_full_scale_hz 100000;"),
+        expr("fv_filter_s", "fv_filter_s 0.5 ms;"),
     ],
     groups: &[GroupSpec {
         name: "axis",
@@ -116,6 +126,14 @@ pub const CARD: BlockSpec = BlockSpec {
             expr("gear", "gear 107.36;"),
             expr("encoder", "encoder 800;"),
             expr("gain", "gain 8;"),
+            // The simulator's amplifier and motor on this axis.
+            expr("velocity_gain", "velocity_gain 30;"),
+            expr("velocity_integral_s", "velocity_integral_s 20 ms;"),
+            expr("peak_current", "peak_current 12;"),
+            expr("bus_voltage", "bus_voltage 48;"),
+            expr("torque_constant", "torque_constant 0.22;"),
+            expr("armature_resistance", "armature_resistance 1.6;"),
+            expr("armature_inductance", "armature_inductance 0.004;"),
             SettingSpec {
                 name: "invert",
                 shape: ValueShape::Flag,

@@ -50,7 +50,7 @@ pub fn run(path: &Path, options: &RunOptions, out: &mut Output) -> i32 {
     };
     let program = &compiled.program;
     let summary = Summary::of(program);
-    let report = match execute(program, options) {
+    let report = match execute(program, &compiled.sim, options) {
         Ok(r) => r,
         Err(message) => {
             out.stderr.push_str(&format!("error: {message}\n"));
@@ -100,7 +100,11 @@ pub fn run(path: &Path, options: &RunOptions, out: &mut Output) -> i32 {
     if report.completed() { 0 } else { EXIT_FAULT }
 }
 
-fn execute(program: &PulseProgram, options: &RunOptions) -> Result<ExecutionReport, String> {
+fn execute(
+    program: &PulseProgram,
+    sim: &SimParams,
+    options: &RunOptions,
+) -> Result<ExecutionReport, String> {
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = interrupt.clone();
     // Ctrl-C stops the motion at the next cycle and leaves the card safe; a
@@ -112,7 +116,7 @@ fn execute(program: &PulseProgram, options: &RunOptions) -> Result<ExecutionRepo
                 interrupt: Some(interrupt),
                 ..ExecOptions::default()
             };
-            exec::simulate(program, SimParams::default(), &opts).map_err(|e| e.to_string())
+            exec::simulate(program, sim.clone(), &opts).map_err(|e| e.to_string())
         }
         Target::Pcl832 => {
             let opts = ExecOptions {

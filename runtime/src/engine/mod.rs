@@ -17,6 +17,7 @@ mod motion;
 pub mod path;
 pub mod quantity;
 pub mod settings;
+mod sim_settings;
 pub mod state;
 
 use std::sync::Arc;

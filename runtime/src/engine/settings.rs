@@ -18,6 +18,7 @@ use pmo_lang::codes;
 use super::error::{Res, ScriptError, out_of_range, type_mismatch};
 use super::path::{ScriptPoint, short_type};
 use super::quantity::{as_quantity, expect};
+use super::sim_settings;
 use super::state::{MotionState, StateHandle};
 
 pub const ROBOT_SETTINGS: &[&str] = &["plane_x", "elbow", "arm", "resolution", "home"];
@@ -232,7 +233,17 @@ fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(),
             let max = integer(v, "max_pulses", 1, i64::from(PCL832_MAX_PULSES))?;
             s.card.max_pulses_per_cycle = max as u32;
         }
-        other => return Err(unknown("card", other, CARD_SETTINGS)),
+        other if sim_settings::CARD.contains(&other) => {
+            sim_settings::set_card(&mut s.sim, other, v)?
+        }
+        other => {
+            let known: Vec<&str> = CARD_SETTINGS
+                .iter()
+                .chain(sim_settings::CARD)
+                .copied()
+                .collect();
+            return Err(unknown("card", other, &known));
+        }
     }
     Ok(())
 }
@@ -242,8 +253,16 @@ fn axis_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), 
     if !(1..=3).contains(&n) {
         return Err(out_of_range("the axis number", &n.to_string(), "1–3"));
     }
+    if sim_settings::DRIVE.contains(&name) {
+        return sim_settings::set_drive(&mut s.sim, n as usize, name, v);
+    }
     if !AXIS_SETTINGS.contains(&name) {
-        return Err(unknown("axis", name, AXIS_SETTINGS));
+        let known: Vec<&str> = AXIS_SETTINGS
+            .iter()
+            .chain(sim_settings::DRIVE)
+            .copied()
+            .collect();
+        return Err(unknown("axis", name, &known));
     }
     let joint = match name {
         "joint" => Some(integer(v, &format!("the joint of axis {n}"), 1, 3)? as u8),

@@ -7,8 +7,6 @@
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use pmo_stdlib::compiler::{CardSetup, MotionCompiler};
-use pmo_stdlib::dda;
-use pmo_stdlib::program::AxisHeader;
 use pmo_stdlib::robot::{Robot, Workspace};
 use rhai::NativeCallContext;
 
@@ -28,26 +26,8 @@ pub struct MotionState {
     pub dda_id: Option<i64>,
     /// Created at the first motion statement from the settings then.
     pub compiler: Option<MotionCompiler>,
-}
-
-/// The paper's card: PCL-832, 15 ms asked, axes 2 and 3 on joints 2 and 3
-/// with Table 2's gears and encoders, gain 8 (used when a script has no `card` block).
-pub fn paper_card() -> CardSetup {
-    let axis = |n: u8, gear: f64, encoder: u32| AxisHeader {
-        axis: n,
-        joint: n,
-        gear,
-        encoder,
-        sign: 1,
-        gain: 8,
-    };
-    CardSetup {
-        model: "pcl832".into(),
-        tick: dda::PCL832_TICK,
-        requested_period: 15e-3,
-        max_pulses_per_cycle: dda::PCL832_MAX_PULSES,
-        axes: vec![axis(2, 107.36, 800), axis(3, 53.69, 1000)],
-    }
+    /// Simulator parameters the card block overrides (used by `pmo run`).
+    pub sim: crate::sim::SimParams,
 }
 
 impl Default for MotionState {
@@ -56,11 +36,13 @@ impl Default for MotionState {
         let plane_x = -robot.kinematics.dh[1].d;
         MotionState {
             robot,
-            card: paper_card(),
+            // The paper's card when a script has no `card` block.
+            card: pmo_stdlib::reference::paper_card(),
             plane_x,
             base: 0x240,
             dda_id: None,
             compiler: None,
+            sim: crate::sim::SimParams::default(),
         }
     }
 }
@@ -75,6 +57,7 @@ impl MotionState {
             base: self.base,
             dda_id: self.dda_id,
             compiler: None,
+            sim: self.sim.clone(),
         }
     }
 
