@@ -4,6 +4,7 @@
 
 mod check;
 mod compile;
+mod progress;
 mod run;
 
 use std::io::IsTerminal;

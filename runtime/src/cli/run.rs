@@ -7,9 +7,9 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, AtomicU64};
 
-use super::{EXIT_USAGE, Output, compile_file};
+use super::{EXIT_USAGE, Output, compile_file, progress};
 use crate::compile::Summary;
 use crate::driver::Pcl832Config;
 use crate::exec::{self, ExecOptions, ExecutionReport, Pacing};
@@ -105,6 +105,13 @@ fn execute(
     sim: &SimParams,
     options: &RunOptions,
 ) -> Result<ExecutionReport, String> {
+    let progress = Arc::new(AtomicU64::new(0));
+    let _bar = progress::Bar::start(
+        program.cycles(),
+        program.header.period_s,
+        options.target,
+        progress.clone(),
+    );
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = interrupt.clone();
     // Ctrl-C stops the motion at the next cycle and leaves the card safe; a
@@ -114,6 +121,7 @@ fn execute(
         Target::Sim => {
             let opts = ExecOptions {
                 interrupt: Some(interrupt),
+                progress: Some(progress),
                 ..ExecOptions::default()
             };
             exec::simulate(program, sim.clone(), &opts).map_err(|e| e.to_string())
@@ -122,6 +130,7 @@ fn execute(
             let opts = ExecOptions {
                 pacing: Pacing::RealTime,
                 interrupt: Some(interrupt),
+                progress: Some(progress),
                 ..ExecOptions::default()
             };
             let config = Pcl832Config {

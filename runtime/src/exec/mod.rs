@@ -18,7 +18,7 @@ pub mod report;
 pub use report::{AxisReport, ExecutionReport, Fault, FaultKind, Lateness, Outcome, Traces};
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use pmo_stdlib::program::{PulseProgram, PulseTriple};
@@ -55,6 +55,9 @@ pub struct ExecOptions {
     /// Set to `true` from elsewhere (Ctrl-C handler, REPL) to stop at the next cycle.
     #[serde(skip)]
     pub interrupt: Option<Arc<AtomicBool>>,
+    /// Cycles done so far, for a progress display on another thread.
+    #[serde(skip)]
+    pub progress: Option<Arc<AtomicU64>>,
 }
 
 impl Default for ExecOptions {
@@ -65,6 +68,7 @@ impl Default for ExecOptions {
             settle_cycles: 40,
             record_traces: true,
             interrupt: None,
+            progress: None,
         }
     }
 }
@@ -237,6 +241,9 @@ pub fn execute<C: Card>(
             }
             card.wait_cycle().map_err(|e| card_fault(k, e))?;
             cycles_done = k + 1;
+            if let Some(p) = &options.progress {
+                p.store(cycles_done, Ordering::Relaxed);
+            }
             let mut e = [0i32; AXES];
             for &a in &axes {
                 e[usize::from(a - 1)] = card.read_error_counter(a).map_err(|e| card_fault(k, e))?;
