@@ -46,6 +46,17 @@ fn main() {
         let start = joint_path::solve(&robot, &path.start(), &robot.home).expect("reachable start");
         let jp = JointPath::sample(&robot, &path, &start).expect("reachable path");
         let plan = profile::plan(&jp, &robot, &dynamics, Profile::TimeOptimal).expect("plannable");
+        // Planner time per grid point, best of a few batches (the machine is shared).
+        let best = (0..5)
+            .map(|_| {
+                let t = std::time::Instant::now();
+                for _ in 0..20 {
+                    let p = profile::plan(&jp, &robot, &dynamics, Profile::TimeOptimal);
+                    std::hint::black_box(p.ok());
+                }
+                t.elapsed().as_secs_f64() / 20.0
+            })
+            .fold(f64::INFINITY, f64::min);
         out.push(serde_json::json!({
             "name": name,
             "lambda": jp.lambda,
@@ -53,6 +64,7 @@ fn main() {
             "vmax": [0.5, 0.5],
             "amax": [1.0, 1.0],
             "duration": plan.timing.duration(),
+            "seconds_per_point": best / jp.lambda.len() as f64,
         }));
     }
     println!("{}", serde_json::Value::Array(out));

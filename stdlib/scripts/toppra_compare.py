@@ -11,6 +11,10 @@ not longer than it (1e-6 relative for rounding); coarser grids are printed for
 information, since the two discretise q'' differently (pmo: finite differences
 of exact inverse kinematics; toppra: a cubic spline through the same samples).
 
+It also reports each planner's time per grid point, measured in the same run
+(best of a few repetitions): pmo's time_optimal in a release build against
+toppra's TOPPRA with its default solver.
+
 Usage: python3 stdlib/scripts/toppra_compare.py [STEP_M ...]
 """
 import json
@@ -35,7 +39,7 @@ def ensure_toppra():
 
 def toppra_durations(py, cases):
     code = r"""
-import json, sys
+import json, sys, time
 import numpy as np
 import toppra as ta
 import toppra.algorithm as algo
@@ -50,10 +54,14 @@ for c in cases:
     cons = [constraint.JointVelocityConstraint(np.stack([-v, v], axis=1)),
             constraint.JointAccelerationConstraint(np.stack([-a, a], axis=1))]
     inst = algo.TOPPRA(cons, path, gridpoints=ss, parametrizer="ParametrizeConstAccel")
-    res = inst.compute_parameterization(0, 0)
+    best = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        res = algo.TOPPRA(cons, path, gridpoints=ss, parametrizer="ParametrizeConstAccel").compute_parameterization(0, 0)
+        best = min(best, time.perf_counter() - t0)
     sd = np.maximum(res[1], 0.0)
     t = float(np.sum(2.0 * np.diff(ss) / (sd[:-1] + sd[1:])))
-    out.append(t)
+    out.append([t, best / len(ss)])
 print(json.dumps(out))
 """
     r = subprocess.run([py, "-c", code], input=json.dumps(cases), capture_output=True, text=True, check=True)
@@ -64,19 +72,23 @@ def main():
     steps = sys.argv[1:] or ["0.002", "0.0005", "0.00025"]
     py = ensure_toppra()
     failed = False
-    print(f"{'path':6} {'step mm':>8} {'points':>7} {'pmo s':>10} {'toppra s':>10} {'pmo/toppra':>11}")
+    print(f"{'path':6} {'step mm':>8} {'points':>7} {'pmo s':>10} {'toppra s':>10} {'pmo/toppra':>11}"
+          f" {'pmo µs/pt':>10} {'toppra µs/pt':>13} {'speed-up':>9}")
     for step in steps:
         r = subprocess.run(
             ["cargo", "run", "-q", "--release", "-p", "pmo-stdlib", "--example", "topp_paths", "--", step],
             cwd=ROOT, capture_output=True, text=True, check=True)
         cases = json.loads(r.stdout)
         theirs = toppra_durations(py, cases)
-        for c, t in zip(cases, theirs):
+        for c, (t, their_cost) in zip(cases, theirs):
             ratio = c["duration"] / t
             fine = float(step) <= 0.0005 + 1e-12
             ok = not fine or (abs(ratio - 1.0) <= 2e-3 and ratio <= 1.0 + 1e-6)
             failed |= not ok
-            print(f"{c['name']:6} {float(step) * 1e3:8.2f} {len(c['lambda']):7d} {c['duration']:10.6f} {t:10.6f} {ratio:11.6f}{'' if ok else '  FAIL'}{'' if fine else '  (coarse: not checked)'}")
+            ours = c["seconds_per_point"]
+            print(f"{c['name']:6} {float(step) * 1e3:8.2f} {len(c['lambda']):7d} {c['duration']:10.6f} {t:10.6f} {ratio:11.6f}"
+                  f" {ours * 1e6:10.3f} {their_cost * 1e6:13.2f} {their_cost / ours:8.0f}x"
+                  f"{'' if ok else '  FAIL'}{'' if fine else '  (coarse: not checked)'}")
     sys.exit(1 if failed else 0)
 
 
