@@ -204,7 +204,7 @@ impl ScriptError {
                 ),
                 ProfileError::BadSpeed { lambda, speed } => ScriptError::new(
                     &codes::SPEED_NOT_POSITIVE,
-                    &[&format!("{speed} m/s"), &mm(*lambda)],
+                    &[&format!("{:.4} mm/s", speed * 1e3), &mm(*lambda)],
                 ),
                 ProfileError::NotAtStart { robot, start, .. } => ScriptError::new(
                     &codes::MOVE_NOT_AT_START,
