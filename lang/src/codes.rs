@@ -179,6 +179,8 @@ codes! {
     POINT_DIMENSION = "E0507" "point-dimension" Error,
         "this point has {0} coordinates, but the robot moves in {1}",
         help "{2}";
+    SEGMENT_UNUSABLE = "E0508" "segment-unusable" Error,
+        "{0}";
 
     // E06xx kinematics (runtime)
     UNREACHABLE = "E0601" "unreachable" Error,

@@ -154,7 +154,8 @@ impl ScriptError {
                 GeometryError::Gap { .. } => whole(&codes::SCRIPT_ERROR),
                 GeometryError::ZeroLength { .. }
                 | GeometryError::BadStep { .. }
-                | GeometryError::TooManySamples { .. } => whole(&codes::SCRIPT_ERROR),
+                | GeometryError::TooManySamples { .. }
+                | GeometryError::OutOfRange { .. } => whole(&codes::SEGMENT_UNUSABLE),
                 _ => whole(&codes::DEGENERATE_ARC),
             },
             MotionError::Kinematics(k) => match k {
