@@ -18,6 +18,7 @@ pub mod program;
 pub mod pulses;
 pub mod reference;
 pub mod robot;
+pub mod suggest;
 pub mod units;
 
 pub use error::{Located, MotionError, PathLocation};

@@ -28,32 +28,12 @@ pub const DH_SETTINGS: &[&str] = &["a", "d", "alpha"];
 pub const AXIS_SETTINGS: &[&str] = &["joint", "gear", "encoder", "gain", "invert"];
 
 fn unknown(kind: &str, name: &str, known: &[&str]) -> ScriptError {
-    let near = known
-        .iter()
-        .min_by_key(|k| edit_distance(k, name))
-        .filter(|k| edit_distance(k, name) <= 2);
+    let near = pmo_lang::suggest::did_you_mean(name, known);
     let help = match near {
         Some(k) => format!("did you mean `{k}`?"),
         None => format!("the {kind} settings are: {}", known.join(", ")),
     };
     ScriptError::new(&codes::UNKNOWN_SETTING, &[name, kind, &help])
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != cb))
-                .min(row[j] + 1)
-                .min(row[j + 1] + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
 }
 
 /// A setting whose value has the right kind but is outside what the robot or card can do.

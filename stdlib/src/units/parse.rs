@@ -120,41 +120,13 @@ pub fn suggest_unit(name: &str) -> Option<String> {
         return None;
     }
     let limit = if len <= 3 { 1 } else { 2 };
-    let a: Vec<char> = name.chars().collect();
+    let first = name.chars().next();
     UNIT_NAMES
         .iter()
-        .map(|n| {
-            let b: Vec<char> = n.chars().collect();
-            (edit_distance(&a, &b), n)
-        })
+        .map(|n| (crate::suggest::edit_distance(name, n), n))
         .filter(|&(dist, n)| dist <= limit && dist < n.chars().count().max(len))
-        .min_by_key(|&(dist, n)| (dist, a.first() != n.chars().next().as_ref()))
+        .min_by_key(|&(dist, n)| (dist, first != n.chars().next()))
         .map(|(_, n)| n.to_string())
-}
-
-/// Optimal-string-alignment distance: insertions, deletions, substitutions
-/// and swaps of neighbours each cost 1.
-fn edit_distance(a: &[char], b: &[char]) -> usize {
-    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
-    for (i, row) in d.iter_mut().enumerate() {
-        row[0] = i;
-    }
-    for (j, cell) in d[0].iter_mut().enumerate() {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut v = (d[i - 1][j] + 1)
-                .min(d[i][j - 1] + 1)
-                .min(d[i - 1][j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                v = v.min(d[i - 2][j - 2] + 1);
-            }
-            d[i][j] = v;
-        }
-    }
-    d[a.len()][b.len()]
 }
 
 /// The SI value of one of the unit `text`: `"mm"` → 0.001 m, `"rad/s^2"`
