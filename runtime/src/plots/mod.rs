@@ -56,10 +56,7 @@ pub enum PlotError {
     },
     #[error("drawing {} failed: {message}", path.display())]
     Drawing { path: PathBuf, message: String },
-    #[error(
-        "no font for the plots' text: fontconfig found none of {tried}; \
-         install a TrueType font (Debian: `apt-get install fonts-dejavu-core`)"
-    )]
+    #[error("the plots' embedded font {tried} could not be loaded (a corrupt build?)")]
     NoFont { tried: String },
 }
 

@@ -41,37 +41,38 @@ pub const LINE_WIDTH: u32 = 2;
 /// Dash and gap of executed curves, pixels.
 pub const DASH: (u32, u32) = (8, 5);
 
-/// Font families tried, in order, for the plots' text.
-const FAMILIES: [&str; 6] = [
-    "sans-serif",
-    "DejaVu Sans",
-    "Liberation Sans",
-    "Noto Sans",
-    "FreeSans",
-    "serif",
-];
+/// The plots' font, compiled in: DejaVu Sans (free licence, in
+/// `runtime/assets/DejaVuSans.LICENSE`) covers the Greek of θ and λ, and
+/// carrying it means the plots need no system font or fontconfig, so a fresh
+/// machine draws them as this one does.
+static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+const FAMILY: &str = "pmo-dejavu-sans";
 
-/// The font family found on this machine.
+/// The font the plots' text is set in.
 #[derive(Debug, Clone, Copy)]
 pub struct Fonts {
     family: &'static str,
 }
 
 impl Fonts {
-    /// The first family of [`FAMILIES`] that can lay out the plots' text
-    /// (Greek and all): both backends measure text with it.
+    /// Registers the embedded font (once per process) and checks that it lays
+    /// out the plots' text, Greek and all: both backends measure text with it.
     pub fn find() -> Result<Self, PlotError> {
-        FAMILIES
-            .iter()
-            .find(|family| {
-                FontDesc::new(FontFamily::Name(family), 14.0, FontStyle::Normal)
-                    .box_size("θ2 λ mm ±")
-                    .is_ok()
+        static REGISTERED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        let ok = *REGISTERED.get_or_init(|| {
+            plotters::style::register_font(FAMILY, FontStyle::Normal, DEJAVU_SANS).is_ok()
+        });
+        let lays_out = ok
+            && FontDesc::new(FontFamily::Name(FAMILY), 14.0, FontStyle::Normal)
+                .box_size("θ2 λ mm ±")
+                .is_ok();
+        if lays_out {
+            Ok(Fonts { family: FAMILY })
+        } else {
+            Err(PlotError::NoFont {
+                tried: FAMILY.to_string(),
             })
-            .map(|family| Fonts { family })
-            .ok_or_else(|| PlotError::NoFont {
-                tried: FAMILIES.join(", "),
-            })
+        }
     }
 
     fn sized(&self, size: f64) -> TextStyle<'static> {
