@@ -80,9 +80,10 @@ fn check_invariants(program: &PulseProgram, robot: &Robot) {
                     let tol_a = quantum[j] / (period * period) + 0.02 * amax;
                     assert!(
                         acc.abs() <= amax + tol_a,
-                        "move {:?} cycle {c} joint {}: {acc}",
+                        "move {:?} cycle {c} joint {}: {acc} at λ = {:?} (cycles {a}..{b})",
                         m.profile,
-                        j + 1
+                        j + 1,
+                        traj[c].lambda
                     );
                 }
                 prev_v[j] = v;

@@ -3,13 +3,18 @@
 //!
 //! Unknowns on the grid of path samples: x_i = λ̇² at node i and u_i = λ̈ on
 //! the interval after it, with x_{i+1} = x_i + 2 Δ_i u_i. Joint j's
-//! acceleration at node i is θ̈_j = θ'_j u_i + θ''_j x_i (collocation, as
-//! toppra does by default), so every limit is a half-plane in (u, x). The
+//! acceleration θ̈_j = θ'_j u + θ''_j x is bounded at both ends of every
+//! interval: at its start with x_i, and at its end with x_{i+1} written in
+//! (u_i, x_i) — toppra's "interpolation" discretisation. Bounding the start
+//! alone (collocation) lets a fast stop on a tightly curved stretch, where
+//! the centripetal θ''x falls quickly, exceed the limit inside the interval
+//! (found by the random-path proptest: 4.7 rad/s² against 2.4). Every limit
+//! is a half-plane in (u, x). The
 //! backward pass computes the largest controllable x at each node (from which
 //! the end can still be reached at rest); the forward pass then takes the
 //! greatest admissible u at every step. With at most three joints each step
-//! is a tiny 2-D linear programme, solved exactly by Fourier–Motzkin
-//! elimination of u instead of a general LP solver.
+//! is a tiny 2-D linear programme, solved exactly by a Newton
+//! search on the active constraints instead of a general LP solver.
 
 use crate::joint_path::JointPath;
 use crate::robot::MotionLimits;
@@ -22,30 +27,39 @@ struct HalfPlane {
     gamma: f64,
 }
 
-/// At most 3 joints × 2 sides + 2 reachability sides.
-const MAX_CONSTRAINTS: usize = 8;
+/// At most 3 joints × 2 sides × 2 ends + 2 reachability sides.
+const MAX_CONSTRAINTS: usize = 14;
 
-/// dθ/dλ and d²θ/dλ² that govern the acceleration on the interval after each
-/// node. At a corner the two sides of the kink differ, and the interval after
-/// it moves with the outgoing slope, so that side's derivatives are used (the
-/// speed there is zero, so the kink itself costs no acceleration).
-fn node_derivatives(path: &JointPath) -> Vec<([f64; 3], [f64; 3])> {
-    let mut out: Vec<_> = (0..path.lambda.len())
+type Derivatives = ([f64; 3], [f64; 3]);
+
+/// dθ/dλ and d²θ/dλ² at the start and at the end of every interval. At a
+/// corner the two sides of the kink differ, so each interval takes its own
+/// side's: the outgoing slope after the corner, the incoming one before it
+/// (the speed at the corner is zero, so the kink itself costs no acceleration).
+fn interval_derivatives(path: &JointPath) -> Vec<(Derivatives, Derivatives)> {
+    let nodes: Vec<_> = (0..path.lambda.len())
         .map(|i| path.derivatives_at(i))
         .collect();
-    for &i in &path.corners {
-        if i < path.intervals() {
-            out[i] = (path.slope(i), path.derivatives_at(i + 1).1);
+    let mut out: Vec<_> = (0..path.intervals())
+        .map(|i| (nodes[i], nodes[i + 1]))
+        .collect();
+    for &c in &path.corners {
+        if c < path.intervals() {
+            out[c].0 = (path.slope(c), nodes[c + 1].1);
+        }
+        if c > 0 {
+            out[c - 1].1 = (path.slope(c - 1), nodes[c - 1].1);
         }
     }
     out
 }
 
-/// The acceleration constraints of node `i`, plus `x + 2Δu ∈ [lo, hi]`.
+/// The acceleration constraints of interval `i` at both its ends, plus
+/// `x + 2Δu ∈ [lo, hi]`.
 fn constraints(
     path: &JointPath,
     limits: &MotionLimits,
-    (d1, d2): ([f64; 3], [f64; 3]),
+    ((s1, s2), (e1, e2)): (Derivatives, Derivatives),
     i: usize,
     next: (f64, f64),
     out: &mut [HalfPlane; MAX_CONSTRAINTS],
@@ -54,17 +68,21 @@ fn constraints(
     let mut n = 0;
     for j in 0..3 {
         if let Some(a) = limits.amax[j] {
-            out[n] = HalfPlane {
-                alpha: d1[j],
-                beta: d2[j],
-                gamma: a,
-            };
-            out[n + 1] = HalfPlane {
-                alpha: -d1[j],
-                beta: -d2[j],
-                gamma: a,
-            };
-            n += 2;
+            // start: θ'u + θ''x; end: θ'u + θ''(x + 2Δu) = (θ' + 2Δθ'')u + θ''x
+            let ends = [(s1[j], s2[j]), (e1[j] + 2.0 * delta * e2[j], e2[j])];
+            for (alpha, beta) in ends {
+                out[n] = HalfPlane {
+                    alpha,
+                    beta,
+                    gamma: a,
+                };
+                out[n + 1] = HalfPlane {
+                    alpha: -alpha,
+                    beta: -beta,
+                    gamma: a,
+                };
+                n += 2;
+            }
         }
     }
     out[n] = HalfPlane {
@@ -80,37 +98,54 @@ fn constraints(
     n + 2
 }
 
-/// The interval of x for which some u satisfies all `planes`, within [0, cap].
-fn feasible_x(planes: &[HalfPlane], cap: f64) -> (f64, f64) {
-    let (mut lo, mut hi) = (0.0_f64, cap);
-    let mut bound = |beta: f64, gamma: f64| {
+/// The largest x in [0, cap] for which some u satisfies all `planes`.
+///
+/// At a given x the admissible u form an interval [L(x), U(x)]: L the largest
+/// lower bound, U the smallest upper bound, each plane's bound linear in x.
+/// f = L − U is convex and piecewise linear, and f(0) ≤ 0 (standing still is
+/// always admissible), so the admissible x are [0, x*]. Newton's method from
+/// x = cap on the active pieces falls monotonically onto x* in as many steps
+/// as pieces it crosses — usually none or one — where eliminating u over every
+/// pair of planes would cost 49 pairs per node.
+fn largest_feasible_x(planes: &[HalfPlane], cap: f64) -> f64 {
+    let mut x = cap;
+    for p in planes.iter().filter(|p| p.alpha == 0.0) {
         // β x ≤ γ
-        if beta > 0.0 {
-            hi = hi.min(gamma / beta);
-        } else if beta < 0.0 {
-            lo = lo.max(gamma / beta);
-        } else if gamma < 0.0 {
-            hi = f64::NEG_INFINITY;
-        }
-    };
-    for p in planes {
-        if p.alpha == 0.0 {
-            bound(p.beta, p.gamma);
+        if p.beta > 0.0 {
+            x = x.min(p.gamma / p.beta);
+        } else if p.beta == 0.0 && p.gamma < 0.0 {
+            return 0.0;
         }
     }
-    // u ≤ (γ_U − β_U x)/α_U for α_U > 0 and u ≥ (γ_L − β_L x)/α_L for α_L < 0;
-    // some u exists iff every lower bound is below every upper bound.
-    for upper in planes.iter().filter(|p| p.alpha > 0.0) {
-        for lower in planes.iter().filter(|p| p.alpha < 0.0) {
-            // (γ_L − β_L x)/α_L ≤ (γ_U − β_U x)/α_U, multiplied by α_U·(−α_L) > 0:
-            let (au, al) = (upper.alpha, -lower.alpha);
-            bound(
-                au * lower.beta + al * upper.beta,
-                au * lower.gamma + al * upper.gamma,
-            );
+    let mut x = x.max(0.0);
+    for _ in 0..64 {
+        // The active lower and upper bound on u at x, as lines u = c + m·x.
+        let (mut lower, mut upper) = ((f64::NEG_INFINITY, 0.0, 0.0), (f64::INFINITY, 0.0, 0.0));
+        for p in planes.iter().filter(|p| p.alpha != 0.0) {
+            let (c, m) = (p.gamma / p.alpha, -p.beta / p.alpha);
+            let v = c + m * x;
+            if p.alpha > 0.0 {
+                if v < upper.0 {
+                    upper = (v, c, m);
+                }
+            } else if v > lower.0 {
+                lower = (v, c, m);
+            }
         }
+        let tolerance = 1e-12 * (1.0 + lower.0.abs().min(upper.0.abs()));
+        if lower.0 <= upper.0 + tolerance {
+            return x;
+        }
+        let slope = lower.2 - upper.2;
+        let next = (upper.1 - lower.1) / slope;
+        // A non-increasing f above zero at x > 0 would contradict f(0) ≤ 0:
+        // only rounding gets here, and standing still is the safe answer.
+        if !(slope > 0.0 && next < x) {
+            return 0.0;
+        }
+        x = next.max(0.0);
     }
-    (lo, hi)
+    x
 }
 
 /// The largest u the planes allow at a given x.
@@ -132,7 +167,7 @@ pub fn time_optimal(path: &JointPath, mut cap: Vec<f64>, limits: &MotionLimits) 
     for &i in &path.corners {
         cap[i] = 0.0;
     }
-    let derivatives = node_derivatives(path);
+    let derivatives = interval_derivatives(path);
     // Backward pass: controllable sets K_i = [0, hi_i].
     let mut hi = vec![0.0; n + 1];
     let mut planes = [HalfPlane {
@@ -149,10 +184,7 @@ pub fn time_optimal(path: &JointPath, mut cap: Vec<f64>, limits: &MotionLimits) 
             (0.0, hi[i + 1]),
             &mut planes,
         );
-        let (lo, top) = feasible_x(&planes[..m], cap[i]);
-        // x = 0 with u = 0 is always admissible, so the set is never empty;
-        // rounding can only make `top` a hair below `lo` = 0.
-        hi[i] = if top >= lo { top } else { 0.0 };
+        hi[i] = largest_feasible_x(&planes[..m], cap[i]);
     }
     // Forward pass: greatest admissible acceleration, staying controllable.
     let mut x = vec![0.0; n + 1];
