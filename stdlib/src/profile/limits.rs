@@ -146,12 +146,14 @@ pub fn energy_target(
     clamp: bool,
 ) -> Result<(Vec<f64>, f64), Located> {
     let nodes = bounds.node_bounds();
-    // m_i = q'ᵀ M(q) q' at every node: the energy per unit λ̇².
+    // m_i = q'ᵀ M(q) q' at every node: the energy per unit λ̇². The wrist is
+    // lumped into the forearm once, not at every node.
+    let arm = dynamics.locked_wrist_arm();
     let mass: Vec<f64> = (0..nodes.len())
         .map(|i| {
             let (d1, _) = path.derivatives_at(i);
             let qp = Vector3::from(d1);
-            (qp.transpose() * dynamics.inertia3(&path.q[i]) * qp)[0]
+            (qp.transpose() * arm.inertia(&path.q[i]) * qp)[0]
         })
         .collect();
     // The largest energy node i allows: ½ m_i x_max,i.
