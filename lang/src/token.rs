@@ -77,8 +77,8 @@ pub enum TokKind {
 }
 
 impl TokKind {
-    /// Tokens after which a `-` is binary and a `(` is a call: the end of an operand.
-    pub fn ends_operand(self) -> bool {
+    /// A literal or a name: a whole operand in one token.
+    pub fn is_atom(self) -> bool {
         matches!(
             self,
             TokKind::Int
@@ -89,9 +89,12 @@ impl TokKind {
                 | TokKind::Template
                 | TokKind::Char
                 | TokKind::Ident
-                | TokKind::RParen
-                | TokKind::RBracket
         )
+    }
+
+    /// Tokens after which a `-` is binary and a `(` is a call: the end of an operand.
+    pub fn ends_operand(self) -> bool {
+        self.is_atom() || matches!(self, TokKind::RParen | TokKind::RBracket)
     }
 }
 

@@ -19,20 +19,7 @@ pub(crate) fn first_adjacent(code: &Code) -> Option<Span> {
     let mut prev_operand = false;
     for piece in &code.pieces {
         let (starts, span) = match piece {
-            Piece::Tok(t) => (
-                matches!(
-                    t.kind,
-                    TokKind::Ident
-                        | TokKind::Int
-                        | TokKind::RadixInt
-                        | TokKind::Float
-                        | TokKind::Quantity
-                        | TokKind::Str
-                        | TokKind::Template
-                        | TokKind::Char
-                ),
-                t.span,
-            ),
+            Piece::Tok(t) => (t.kind.is_atom(), t.span),
             Piece::Quantity(q) => (q.minus.is_none(), q.span),
             Piece::Point(p) => (true, p.span),
             _ => (false, Span::default()),
@@ -64,18 +51,7 @@ pub(crate) enum Shape {
 }
 
 fn starts_operand(t: Tok) -> bool {
-    matches!(
-        t.kind,
-        TokKind::Ident
-            | TokKind::Int
-            | TokKind::RadixInt
-            | TokKind::Float
-            | TokKind::Quantity
-            | TokKind::Str
-            | TokKind::Template
-            | TokKind::Char
-            | TokKind::LParen
-    )
+    t.kind.is_atom() || t.kind == TokKind::LParen
 }
 
 impl<'s> Parser<'s> {
