@@ -72,18 +72,11 @@ where
             .legend(style::swatch(colour));
     }
     if near {
-        for l in [-limit, limit] {
-            chart.draw_series(DashedLineSeries::new(
-                [(x.0, l), (x.1, l)],
-                6,
-                4,
-                style::GREY.stroke_width(1),
-            ))?;
-        }
-        chart
-            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
-            .label(format!("counter range ±{ERROR_COUNTER_LIMIT}"))
-            .legend(style::dashed_swatch(style::GREY));
+        style::limit_lines(
+            &mut chart,
+            limit,
+            format!("counter range ±{ERROR_COUNTER_LIMIT}"),
+        )?;
     }
     let all = errors
         .iter()

@@ -105,18 +105,7 @@ where
             .label(format!("axis {} pulses", axis + 1))
             .legend(style::swatch(colour));
         if near {
-            for limit in [-max, max] {
-                chart.draw_series(DashedLineSeries::new(
-                    [(x.0, limit), (x.1, limit)],
-                    6,
-                    4,
-                    style::GREY.stroke_width(1),
-                ))?;
-            }
-            chart
-                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
-                .label(format!("card max ±{}", data.max_pulses))
-                .legend(style::dashed_swatch(style::GREY));
+            style::limit_lines(&mut chart, max, format!("card max ±{}", data.max_pulses))?;
         }
         let labels = if n == 0 {
             style::label_anchors(&data.moves, y)

@@ -272,6 +272,32 @@ pub fn dashed_swatch(
     }
 }
 
+/// Dashed grey lines at ±`limit` across the chart, with one legend entry:
+/// the card's pulse maximum, the error counter's range.
+pub fn limit_lines<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    limit: f64,
+    label: String,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let x = chart.x_range();
+    for l in [-limit, limit] {
+        chart.draw_series(DashedLineSeries::new(
+            [(x.start, l), (x.end, l)],
+            6,
+            4,
+            GREY.stroke_width(1),
+        ))?;
+    }
+    chart
+        .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+        .label(label)
+        .legend(dashed_swatch(GREY));
+    Ok(())
+}
+
 /// Light vertical lines at the move boundaries; with `label`, the profile's
 /// name at the top of each move wide enough to hold it.
 pub fn move_boundaries<DB: DrawingBackend>(
