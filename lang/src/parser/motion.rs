@@ -88,7 +88,9 @@ impl<'s> Parser<'s> {
                 }
                 Shape::Move
             }
-            "goto" if next.is_some_and(starts_operand) => Shape::Goto,
+            // `goto` is reserved in Rhai, so it can only be the motion statement:
+            // a missing target is then our E0209, not Rhai's reserved-word error.
+            "goto" => Shape::Goto,
             "wait" if next.is_some_and(starts_operand) => Shape::Wait,
             "home" if next.is_none_or(|n| n.kind == TokKind::Semi) => Shape::Home,
             _ => return None,
