@@ -12,6 +12,17 @@
 //! and map sizes are bounded ([`Limits`]); there is no module resolver, so
 //! `import` finds nothing, and no function touches files.
 
+/// Registers a native function of pmo's API in the shared module, in the
+/// global namespace so scripts call it without a module prefix. Defined
+/// before the submodules that use it.
+macro_rules! reg {
+    ($m:expr, $name:expr, $f:expr) => {
+        rhai::FuncRegistration::new($name)
+            .in_global_namespace()
+            .set_into_module($m, $f);
+    };
+}
+
 pub mod error;
 mod motion;
 pub mod path;

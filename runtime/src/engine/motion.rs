@@ -11,9 +11,7 @@ use pmo_stdlib::error::Located;
 use pmo_stdlib::geometry::PathBuilder;
 use pmo_stdlib::profile::{ConstantSpeed, EnergyLevel, Profile, SpeedLaw};
 use pmo_stdlib::units::{Dim, Quantity};
-use rhai::{
-    Dynamic, EvalAltResult, FnPtr, FuncRegistration, ImmutableString, Module, NativeCallContext,
-};
+use rhai::{Dynamic, EvalAltResult, FnPtr, ImmutableString, Module, NativeCallContext};
 
 use pmo_lang::codes;
 
@@ -194,14 +192,6 @@ fn goto(s: &mut MotionState, target: &Dynamic) -> Result<(), ScriptError> {
         }
     }
     .map_err(|e| ScriptError::motion(&e.error))
-}
-
-macro_rules! reg {
-    ($m:expr, $name:expr, $f:expr) => {
-        FuncRegistration::new($name)
-            .in_global_namespace()
-            .set_into_module($m, $f);
-    };
 }
 
 pub fn register(m: &mut Module) {

@@ -10,7 +10,7 @@ use std::sync::Arc;
 
 use pmo_stdlib::geometry::{ArcSpec, Path, PathBuilder, Point, Turn};
 use pmo_stdlib::units::{Dim, Quantity};
-use rhai::{Dynamic, FuncRegistration, ImmutableString, Module, NativeCallContext};
+use rhai::{Dynamic, ImmutableString, Module, NativeCallContext};
 
 use pmo_lang::codes;
 
@@ -179,14 +179,6 @@ impl PathDraft {
         self.segment_ids.push(id);
         Ok(())
     }
-}
-
-macro_rules! reg {
-    ($m:expr, $name:expr, $f:expr) => {
-        FuncRegistration::new($name)
-            .in_global_namespace()
-            .set_into_module($m, $f);
-    };
 }
 
 fn pt(coords: &[&Dynamic]) -> Res<ScriptPoint> {

@@ -6,7 +6,7 @@
 //! every pmo function takes a number where it takes a dimensionless quantity.
 
 use pmo_stdlib::units::{Dim, Quantity, parse_unit};
-use rhai::{Dynamic, FuncRegistration, ImmutableString, Module};
+use rhai::{Dynamic, ImmutableString, Module};
 
 use pmo_lang::codes;
 
@@ -121,14 +121,6 @@ fn angle(q: Quantity, f: &str) -> Res<f64> {
         )
         .into())
     }
-}
-
-macro_rules! reg {
-    ($m:expr, $name:expr, $f:expr) => {
-        FuncRegistration::new($name)
-            .in_global_namespace()
-            .set_into_module($m, $f);
-    };
 }
 
 /// A binary operator for every mix of quantity and number.

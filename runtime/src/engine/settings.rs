@@ -11,7 +11,7 @@ use pmo_stdlib::kinematics::{Arm, ElbowSide};
 use pmo_stdlib::program::AxisHeader;
 use pmo_stdlib::robot::Choice;
 use pmo_stdlib::units::Dim;
-use rhai::{Dynamic, FuncRegistration, ImmutableString, Module, NativeCallContext};
+use rhai::{Dynamic, ImmutableString, Module, NativeCallContext};
 
 use pmo_lang::codes;
 
@@ -306,14 +306,6 @@ fn axis_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), 
         _ => {}
     }
     Ok(())
-}
-
-macro_rules! reg {
-    ($m:expr, $name:expr, $f:expr) => {
-        FuncRegistration::new($name)
-            .in_global_namespace()
-            .set_into_module($m, $f);
-    };
 }
 
 pub fn register(m: &mut Module) {
