@@ -57,15 +57,7 @@ where
             .label(format!("{name} planned"))
             .legend(style::swatch(style::PLANNED));
         if let Some(executed) = &executed {
-            chart
-                .draw_series(DashedLineSeries::new(
-                    executed.iter().copied(),
-                    style::DASH.0,
-                    style::DASH.1,
-                    style::EXECUTED.stroke_width(style::LINE_WIDTH),
-                ))?
-                .label(format!("{name} executed"))
-                .legend(style::dashed_swatch(style::EXECUTED));
+            style::executed_curve(&mut chart, executed, format!("{name} executed"))?;
         }
         let labels = if n == 0 {
             style::label_anchors(&data.moves, y)

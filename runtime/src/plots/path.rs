@@ -122,15 +122,7 @@ where
         }
     }
     if let Some(executed) = &executed {
-        chart
-            .draw_series(DashedLineSeries::new(
-                executed.iter().copied(),
-                style::DASH.0,
-                style::DASH.1,
-                style::EXECUTED.stroke_width(style::LINE_WIDTH),
-            ))?
-            .label("executed")
-            .legend(style::dashed_swatch(style::EXECUTED));
+        style::executed_curve(&mut chart, executed, "executed".into())?;
     }
     if let (Some(&start), Some(&end)) = (planned.first(), planned.last()) {
         chart

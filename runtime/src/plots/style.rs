@@ -272,6 +272,27 @@ pub fn dashed_swatch(
     }
 }
 
+/// An executed curve: dashed in the executed colour, next to the solid plan.
+pub fn executed_curve<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    points: &[(f64, f64)],
+    label: String,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .draw_series(DashedLineSeries::new(
+            points.iter().copied(),
+            DASH.0,
+            DASH.1,
+            EXECUTED.stroke_width(LINE_WIDTH),
+        ))?
+        .label(label)
+        .legend(dashed_swatch(EXECUTED));
+    Ok(())
+}
+
 /// Dashed grey lines at ±`limit` across the chart, with one legend entry:
 /// the card's pulse maximum, the error counter's range.
 pub fn limit_lines<DB: DrawingBackend>(
