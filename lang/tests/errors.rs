@@ -5,6 +5,8 @@
 //! back to that line. The rendered report of each file is a snapshot in
 //! `tests/expected/errors/NAME.txt` (`BLESS=1` rewrites).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 enum Expect {
@@ -26,14 +28,7 @@ fn expectations(source: &str) -> Expect {
 }
 
 fn files() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/errors");
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "pmo"))
-        .collect();
-    v.sort();
-    v
+    common::pmo_files("errors")
 }
 
 #[test]

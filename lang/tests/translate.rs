@@ -2,17 +2,12 @@
 //! against `tests/expected/NAME.rhai`; `BLESS=1 cargo test` rewrites them.
 //! Every translation must also compile as Rhai.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::PathBuf;
 
 fn cases() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases");
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "pmo"))
-        .collect();
-    v.sort();
-    v
+    common::pmo_files("cases")
 }
 
 fn compile(rhai: &str) -> Result<(), String> {
