@@ -13,7 +13,8 @@ use crate::geometry::{Path, Point};
 use crate::joint_path::{self, JointPath};
 use crate::profile::{self, Profile, ProfileError, goto};
 use crate::program::{
-    AxisHeader, DominanceSwitch, Header, MoveRecord, ProfileKind, PulseProgram, TrajectorySample,
+    AxisHeader, DominanceSwitch, Header, MoveRecord, ProfileKind, PulseProgram, RobotRecord,
+    TrajectorySample,
 };
 use crate::pulses::PulseEncoder;
 use crate::robot::Robot;
@@ -72,6 +73,10 @@ impl MotionCompiler {
             max_pulses_per_cycle: card.max_pulses_per_cycle,
             axes: card.axes,
             source_hash: None,
+            robot: Some(RobotRecord {
+                kinematics: robot.kinematics.clone(),
+                limits: robot.limits,
+            }),
         };
         let start = TrajectorySample {
             t: 0.0,
@@ -232,6 +237,9 @@ impl MotionCompiler {
             peak_joint_velocity: peak_v,
             peak_joint_acceleration: peak_a,
             dominance_switches: m.switches,
+            cruise_peaks: None,
+            energy_j: None,
+            speed_bounds: Vec::new(),
         });
         Ok(self.program.moves.last().expect("just pushed"))
     }

@@ -6,6 +6,8 @@
 //! one record per move and the planned joint trajectory at every DDA instant,
 //! so that plots and the simulator can compare plan and execution.
 
+use crate::kinematics::Puma560;
+use crate::robot::MotionLimits;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 
@@ -34,6 +36,19 @@ pub struct Header {
     pub axes: Vec<AxisHeader>,
     /// Hash of the source the program was compiled from, if any.
     pub source_hash: Option<String>,
+    /// The robot the program was planned for: its kinematics (with any `dh`
+    /// overrides) and joint limits, so that plots and checks of a program
+    /// read back from a file use what the compiler used. `None` in programs
+    /// written before it was recorded.
+    #[serde(default)]
+    pub robot: Option<RobotRecord>,
+}
+
+/// The robot's kinematics and joint limits, as the compiler used them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobotRecord {
+    pub kinematics: Puma560,
+    pub limits: MotionLimits,
 }
 
 /// One card axis and the joint it drives.
@@ -125,6 +140,40 @@ pub struct MoveRecord {
     pub peak_joint_acceleration: [f64; 3],
     /// Where the dominant joint changes (path moves only).
     pub dominance_switches: Vec<DominanceSwitch>,
+    /// `cruise` with acceleration limits: the peak |θ̈| per joint in the start
+    /// and end transients (bounded by amax) and, apart, in the cruising part
+    /// between them (not bounded by the paper's method, reported), rad/s².
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cruise_peaks: Option<CruisePeaks>,
+    /// `constant_energy`: the kinetic energy held, joules (the one `max` chose,
+    /// or the one given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub energy_j: Option<f64>,
+    /// Path moves: the speed bounds along the path, thinned for plots.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub speed_bounds: Vec<SpeedBound>,
+}
+
+/// Peak joint accelerations of a cruise move, transients apart from cruising.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CruisePeaks {
+    /// Largest |θ̈| per joint in the start and end transients, rad/s².
+    pub transient_acceleration: [f64; 3],
+    /// Largest |θ̈| per joint while cruising, rad/s².
+    pub cruising_acceleration: [f64; 3],
+}
+
+/// The path speed the limits allow at one arc length of a move.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SpeedBound {
+    /// Arc length, metres.
+    pub lambda: f64,
+    /// min over joints of θ̇max / |dθ/dλ|: the velocity-limit curve, m/s.
+    pub velocity_limit: f64,
+    /// The fastest speed from which the move can still stop at its end (and
+    /// at every corner) within the acceleration limits, m/s; equal to
+    /// `velocity_limit` without acceleration limits.
+    pub feasible: f64,
 }
 
 /// The planned state at one DDA instant.

@@ -3,10 +3,10 @@
 //! planner must respect.
 
 use crate::kinematics::{Arm, Elbow, ElbowSide, Puma560};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Velocity and acceleration limits of the position joints 1–3.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MotionLimits {
     /// Largest |θ̇| per joint, rad/s.
     pub vmax: [f64; 3],

@@ -40,6 +40,7 @@ pub fn fig3_header(gain: u8) -> Header {
             },
         ],
         source_hash: None,
+        robot: None,
     }
 }
 
