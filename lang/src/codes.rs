@@ -218,6 +218,9 @@ codes! {
     SPEED_NOT_POSITIVE = "E0707" "speed-not-positive" Error,
         "the path speed must be positive, found {0} at λ = {1}",
         help "a move starts and ends at rest by itself; the speed function gives the cruising speed";
+    PROGRAM_TOO_LONG = "E0708" "program-too-long" Error,
+        "the program would run {0} DDA cycles ({1}), more than the limit of {2}",
+        help "a program lasts at most {3} at this DDA period: shorten the wait, speed up the move, or split the work into several programs";
 
     // E08xx card and pulses (runtime)
     PULSES_OVER_MAX = "E0801" "pulses-over-max" Error,

@@ -31,6 +31,12 @@ pub struct CardSetup {
     pub axes: Vec<AxisHeader>,
 }
 
+/// The most DDA cycles a program may have: 41 hours at 15 ms. Every move's
+/// cycle count is checked against it before anything per cycle is allocated,
+/// so no duration a script asks for (a `wait 1e9 s`, a speed of 1e-9 mm/s, a
+/// tiny `vmax`) can exhaust memory.
+pub const MAX_CYCLES: u64 = 10_000_000;
+
 /// Distance between the robot's wrist centre and a path's start below which
 /// the move may begin there, metres.
 const START_TOLERANCE: f64 = 1e-5;
@@ -132,6 +138,7 @@ impl MotionCompiler {
         let joints = JointPath::sample(&self.robot, path, &self.q)?;
         let kind = profile.kind();
         let planned = profile::plan(&joints, &self.robot, &self.dynamics, profile)?;
+        self.check_length(planned.timing.duration())?;
         let samples = dda::sample(&joints, &planned.timing, self.clock.period);
         let locate = samples.lambda.iter().map(|&l| path.locate(l).0).collect();
         self.append(Sampled {
@@ -157,6 +164,7 @@ impl MotionCompiler {
             .check_limits(&target)
             .map_err(Located::from)?;
         let planned = goto::plan(self.q, target, &self.robot.limits)?;
+        self.check_length(planned.timing.duration())?;
         let samples = dda::sample(&planned.path, &planned.timing, self.clock.period);
         self.append(Sampled {
             kind: ProfileKind::Goto,
@@ -173,19 +181,57 @@ impl MotionCompiler {
         if !(seconds.is_finite() && seconds >= 0.0) {
             return Err(ProfileError::BadWait { seconds }.into());
         }
-        let n = (seconds / self.clock.period).round() as usize;
-        let samples = CycleSamples {
-            q: vec![self.q; n],
-            lambda: vec![0.0; n],
-        };
-        self.append(Sampled {
-            kind: ProfileKind::Wait,
-            planned_duration: seconds,
-            samples,
-            on_path: false,
-            switches: Vec::new(),
-            locate: None,
-        })
+        let cycles = (seconds / self.clock.period).round();
+        self.check_cycles(cycles)?;
+        let n = cycles as u64;
+        let start_cycle = self.program.cycles();
+        let t0 = self.program.duration_s();
+        self.program.push_cycles([0; 3], n);
+        let period = self.clock.period;
+        self.program
+            .trajectory
+            .extend((1..=n).map(|j| TrajectorySample {
+                t: t0 + j as f64 * period,
+                q: self.q,
+                lambda: None,
+            }));
+        self.program.moves.push(MoveRecord {
+            profile: ProfileKind::Wait,
+            start_cycle,
+            cycles: n,
+            planned_duration_s: seconds,
+            duration_s: n as f64 * period,
+            net_pulses: [0; 3],
+            peak_pulses_per_cycle: [0; 3],
+            peak_joint_velocity: [0.0; 3],
+            peak_joint_acceleration: [0.0; 3],
+            dominance_switches: Vec::new(),
+            cruise_peaks: None,
+            energy_j: None,
+            speed_bounds: Vec::new(),
+        });
+        Ok(self.program.moves.last().expect("just pushed"))
+    }
+
+    /// Refuses a move of `duration` seconds that would take the program past
+    /// [`MAX_CYCLES`], before it is sampled.
+    fn check_length(&self, duration: f64) -> Result<(), Located> {
+        self.check_cycles((duration / self.clock.period).ceil())
+    }
+
+    fn check_cycles(&self, cycles: f64) -> Result<(), Located> {
+        let total = self.program.cycles() as f64 + cycles;
+        if total <= MAX_CYCLES as f64 {
+            return Ok(());
+        }
+        let period = self.clock.period;
+        Err(ProfileError::TooLong {
+            cycles: total,
+            seconds: total * period,
+            limit: MAX_CYCLES,
+            period,
+        }
+        .into())
     }
 
     fn append(&mut self, m: Sampled) -> Result<&MoveRecord, Located> {

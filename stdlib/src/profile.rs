@@ -142,6 +142,17 @@ pub enum ProfileError {
     #[error("a wait must last a finite, non-negative time, found {seconds} s")]
     BadWait { seconds: f64 },
     #[error(
+        "the program would run {cycles:.0} DDA cycles ({seconds:.1} s), more than the limit of {limit} cycles"
+    )]
+    TooLong {
+        /// Cycles the program would have with this move (a float: it may not fit any integer).
+        cycles: f64,
+        seconds: f64,
+        limit: u64,
+        /// The DDA period, seconds.
+        period: f64,
+    },
+    #[error(
         "the motion cannot pass λ = {:.3} mm: no joint velocity is allowed there",
         lambda * 1e3
     )]

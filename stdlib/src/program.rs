@@ -215,6 +215,25 @@ impl PulseProgram {
         }
     }
 
+    /// Appends `n` cycles of the same pulses as runs (a long wait costs one run, not `n` cycles).
+    pub fn push_cycles(&mut self, pulses: PulseTriple, mut n: u64) {
+        if n == 0 {
+            return;
+        }
+        self.push_cycle(pulses);
+        n -= 1;
+        while n > 0 {
+            let run = self.runs.last_mut().expect("just pushed");
+            let room = u64::from(u32::MAX - run.repeat);
+            let add = n.min(room);
+            run.repeat += add as u32;
+            n -= add;
+            if n > 0 {
+                self.runs.push(PulseRun { pulses, repeat: 0 });
+            }
+        }
+    }
+
     /// Total number of DDA cycles.
     pub fn cycles(&self) -> u64 {
         self.runs.iter().map(|r| u64::from(r.repeat)).sum()

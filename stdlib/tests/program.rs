@@ -232,3 +232,62 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_ten_hour_wait_is_one_run() {
+    let mut c = MotionCompiler::new(paper_robot(), paper_card()).unwrap();
+    c.wait(36_000.0).unwrap();
+    let program = c.program();
+    assert_eq!(program.runs.len(), 1);
+    let period = program.header.period_s;
+    assert_eq!(program.cycles(), (36_000.0 / period).round() as u64);
+}
+
+#[test]
+fn runs_longer_than_a_u32_split_and_keep_their_count() {
+    let mut c = MotionCompiler::new(paper_robot(), paper_card()).unwrap();
+    c.wait(0.1).unwrap();
+    let mut program = c.finish();
+    let before = program.cycles();
+    program.push_cycles([0; 3], u64::from(u32::MAX) + 5);
+    assert_eq!(program.cycles(), before + u64::from(u32::MAX) + 5);
+    assert_eq!(program.runs.len(), 2);
+}
+
+#[test]
+fn durations_past_the_cycle_limit_are_refused_before_sampling() {
+    use pmo_stdlib::compiler::MAX_CYCLES;
+    use pmo_stdlib::profile::ProfileError;
+    let mut c = MotionCompiler::new(paper_robot(), paper_card()).unwrap();
+    let too_long = |e: pmo_stdlib::Located| {
+        matches!(
+            e.error,
+            pmo_stdlib::MotionError::Profile(ProfileError::TooLong {
+                limit: MAX_CYCLES,
+                ..
+            })
+        )
+    };
+    for seconds in [1e6, 1e9, 1e300, f64::MAX] {
+        assert!(too_long(c.wait(seconds).unwrap_err()), "wait {seconds} s");
+    }
+    // A speed that would take years, and a joint move under a tiny velocity limit.
+    let path = fig3_path().unwrap();
+    c.goto_point(&path.start()).unwrap();
+    let mut crawl = ConstantSpeed(1e-12);
+    let crawl = Profile::Speed {
+        law: &mut crawl,
+        clamp: true,
+    };
+    assert!(too_long(c.move_path(&path, crawl).unwrap_err()));
+    let slow = Robot {
+        limits: MotionLimits {
+            vmax: [1e-9; 3],
+            amax: [None; 3],
+        },
+        ..paper_robot()
+    };
+    let mut c = MotionCompiler::new(slow, paper_card()).unwrap();
+    assert!(too_long(c.goto_point(&path.start()).unwrap_err()));
+    assert_eq!(c.program().cycles(), 0);
+}

@@ -33,6 +33,32 @@ fn mm(v: f64) -> String {
     format!("{:.3} mm", v * 1e3)
 }
 
+/// An integer in groups of three digits: 10 000 000.
+fn grouped(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// A duration as a person reads it: seconds, minutes or hours.
+fn duration(seconds: f64) -> String {
+    if !seconds.is_finite() || seconds > 1e9 {
+        format!("{seconds:.3e} s")
+    } else if seconds >= 7200.0 {
+        format!("{:.1} h", seconds / 3600.0)
+    } else if seconds >= 120.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else {
+        format!("{seconds:.3} s")
+    }
+}
+
 fn point_mm(p: &[f64; 3]) -> String {
     format!(
         "({:.3} mm, {:.3} mm, {:.3} mm)",
@@ -218,6 +244,20 @@ impl ScriptError {
                         "a positive energy",
                         &format!("{energy} J"),
                         "for example `constant_energy 2 J`",
+                    ],
+                ),
+                ProfileError::TooLong {
+                    cycles,
+                    seconds,
+                    limit,
+                    period,
+                } => ScriptError::new(
+                    &codes::PROGRAM_TOO_LONG,
+                    &[
+                        &format!("{cycles:.3e}"),
+                        &duration(*seconds),
+                        &format!("{} cycles", grouped(*limit)),
+                        &duration(*limit as f64 * period),
                     ],
                 ),
                 ProfileError::Stuck { .. } => ScriptError::new(
