@@ -11,13 +11,13 @@ use crate::dynamics::Puma560Dynamics;
 use crate::error::Located;
 use crate::geometry::{Path, Point};
 use crate::joint_path::{self, JointPath};
-use crate::profile::{self, Profile, ProfileError, goto};
+use crate::profile::{self, Excess, PlannedMove, Profile, ProfileError, Timing, goto, retime};
 use crate::program::{
-    AxisHeader, DominanceSwitch, Header, MoveRecord, ProfileKind, PulseProgram, RobotRecord,
-    TrajectorySample,
+    AxisHeader, CruisePeaks, DominanceSwitch, Header, MoveRecord, ProfileKind, PulseProgram,
+    RobotRecord, SpeedBound, TrajectorySample,
 };
 use crate::pulses::PulseEncoder;
-use crate::robot::Robot;
+use crate::robot::{MotionLimits, Robot};
 
 /// The card settings a `card` block gives.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,6 +64,10 @@ struct Sampled {
     switches: Vec<DominanceSwitch>,
     /// (segment, λ) of each cycle for error locations, path moves only.
     locate: Option<Vec<usize>>,
+    /// Where a cruise's transients end and begin (λ, metres).
+    cruise_transients: Option<(f64, f64)>,
+    energy: Option<f64>,
+    speed_bounds: Vec<SpeedBound>,
 }
 
 impl MotionCompiler {
@@ -137,10 +141,10 @@ impl MotionCompiler {
         }
         let joints = JointPath::sample(&self.robot, path, &self.q)?;
         let kind = profile.kind();
-        let planned = profile::plan(&joints, &self.robot, &self.dynamics, profile)?;
-        self.check_length(planned.timing.duration())?;
-        let samples = dda::sample(&joints, &planned.timing, self.clock.period);
+        let mut planned = profile::plan(&joints, &self.robot, &self.dynamics, profile)?;
+        let samples = self.sample_within_limits(&joints, &mut planned)?;
         let locate = samples.lambda.iter().map(|&l| path.locate(l).0).collect();
+        let cruise = planned.transients;
         self.append(Sampled {
             kind,
             planned_duration: planned.timing.duration(),
@@ -148,7 +152,52 @@ impl MotionCompiler {
             on_path: true,
             switches: planned.dominance_switches,
             locate: Some(locate),
+            cruise_transients: cruise,
+            energy: planned.energy,
+            speed_bounds: planned.speed_bounds,
         })
+    }
+
+    /// Samples a planned move at the DDA cycles, retiming it until the angles
+    /// the card receives keep every bound the profile promises
+    /// ([`profile::retime`]): locally first where the plan can, then by
+    /// stretching the whole move in time, which lowers every velocity and
+    /// acceleration.
+    fn sample_within_limits(
+        &self,
+        joints: &JointPath,
+        planned: &mut impl Retime,
+    ) -> Result<CycleSamples, Located> {
+        let limits = &self.robot.limits;
+        let period = self.clock.period;
+        let mut round = 0;
+        loop {
+            self.check_length(planned.timing().duration())?;
+            let samples = dda::sample(joints, planned.timing(), period);
+            let transients = planned.transients();
+            let bounded = |window| retime::bounds_acceleration(transients, window);
+            let excess = retime::excesses(&self.q, &samples, period, limits, bounded);
+            if excess.is_empty() {
+                return Ok(samples);
+            }
+            round += 1;
+            if round <= retime::LOCAL_ROUNDS && planned.retime_locally(joints, limits, &excess)? {
+                continue;
+            }
+            if round > 2 * retime::LOCAL_ROUNDS {
+                let worst = excess.iter().max_by(|a, b| a.ratio.total_cmp(&b.ratio));
+                let e = worst.expect("not empty");
+                let node = joints.lambda.partition_point(|&l| l < e.lambda.0);
+                let segment = joints.segment[node.min(joints.segment.len() - 1)];
+                let error = ProfileError::LimitNotKept {
+                    lambda: e.lambda.0,
+                    joint: e.joint,
+                    ratio: e.ratio,
+                };
+                return Err(Located::at(error, segment, e.lambda.0));
+            }
+            planned.timing_mut().stretch(retime::stretch_for(&excess));
+        }
     }
 
     /// Joint-space move to the joint angles that put the wrist centre at `point`.
@@ -163,9 +212,8 @@ impl MotionCompiler {
             .kinematics
             .check_limits(&target)
             .map_err(Located::from)?;
-        let planned = goto::plan(self.q, target, &self.robot.limits)?;
-        self.check_length(planned.timing.duration())?;
-        let samples = dda::sample(&planned.path, &planned.timing, self.clock.period);
+        let mut planned = goto::plan(self.q, target, &self.robot.limits)?;
+        let samples = self.sample_within_limits(&planned.path.clone(), &mut planned)?;
         self.append(Sampled {
             kind: ProfileKind::Goto,
             planned_duration: planned.timing.duration(),
@@ -173,6 +221,9 @@ impl MotionCompiler {
             on_path: false,
             switches: Vec::new(),
             locate: None,
+            cruise_transients: None,
+            energy: None,
+            speed_bounds: Vec::new(),
         })
     }
 
@@ -250,7 +301,17 @@ impl MotionCompiler {
         }
         let after = encoder.counts();
         let period = self.clock.period;
-        let (peak_v, peak_a) = peaks(&self.q, &m.samples.q, period);
+        let (peak_v, peak_a) = peaks(&self.q, &m.samples.q, period, |_| true);
+        let cruise_peaks = m.cruise_transients.map(|(start_end, stop_start)| {
+            let in_transient = |c: usize| {
+                let window = retime::acceleration_window(&m.samples, c);
+                retime::bounds_acceleration(Some((start_end, stop_start)), window)
+            };
+            CruisePeaks {
+                transient_acceleration: peaks(&self.q, &m.samples.q, period, in_transient).1,
+                cruising_acceleration: peaks(&self.q, &m.samples.q, period, |c| !in_transient(c)).1,
+            }
+        });
         let mut peak_pulses = [0u32; 3];
         for p in &pulses {
             for (m, v) in peak_pulses.iter_mut().zip(p) {
@@ -283,26 +344,93 @@ impl MotionCompiler {
             peak_joint_velocity: peak_v,
             peak_joint_acceleration: peak_a,
             dominance_switches: m.switches,
-            cruise_peaks: None,
-            energy_j: None,
-            speed_bounds: Vec::new(),
+            cruise_peaks,
+            energy_j: m.energy,
+            speed_bounds: m.speed_bounds,
         });
         Ok(self.program.moves.last().expect("just pushed"))
     }
 }
 
+/// A planned move that [`MotionCompiler::sample_within_limits`] can retime.
+trait Retime {
+    fn timing(&self) -> &Timing;
+    fn timing_mut(&mut self) -> &mut Timing;
+    /// Where a cruise's transients end and begin.
+    fn transients(&self) -> Option<(f64, f64)>;
+    /// Slows the plan where `excess` says; false if it cannot retime locally.
+    fn retime_locally(
+        &mut self,
+        path: &JointPath,
+        limits: &MotionLimits,
+        excess: &[Excess],
+    ) -> Result<bool, Located>;
+}
+
+impl Retime for PlannedMove {
+    fn timing(&self) -> &Timing {
+        &self.timing
+    }
+    fn timing_mut(&mut self) -> &mut Timing {
+        &mut self.timing
+    }
+    fn transients(&self) -> Option<(f64, f64)> {
+        self.transients
+    }
+    fn retime_locally(
+        &mut self,
+        path: &JointPath,
+        limits: &MotionLimits,
+        excess: &[Excess],
+    ) -> Result<bool, Located> {
+        self.retime(path, limits, excess).map(|()| true)
+    }
+}
+
+/// A joint-space trapezoid is sampled within its limits by construction (a
+/// finite difference averages it); should rounding say otherwise, it is
+/// stretched as a whole.
+impl Retime for goto::PlannedGoto {
+    fn timing(&self) -> &Timing {
+        &self.timing
+    }
+    fn timing_mut(&mut self) -> &mut Timing {
+        &mut self.timing
+    }
+    fn transients(&self) -> Option<(f64, f64)> {
+        None
+    }
+    fn retime_locally(
+        &mut self,
+        _: &JointPath,
+        _: &MotionLimits,
+        _: &[Excess],
+    ) -> Result<bool, Located> {
+        Ok(false)
+    }
+}
+
 /// Peak |θ̇| and |θ̈| per joint from the DDA samples by finite differences,
-/// counting the rest before and after the move.
-fn peaks(start: &[f64; 3], samples: &[[f64; 3]], period: f64) -> ([f64; 3], [f64; 3]) {
+/// counting the rest before and after the move; accelerations only where
+/// `counted(c)` holds for the second difference ending at sample c (1-based,
+/// n + 1 the rest after the last).
+fn peaks(
+    start: &[f64; 3],
+    samples: &[[f64; 3]],
+    period: f64,
+    counted: impl Fn(usize) -> bool,
+) -> ([f64; 3], [f64; 3]) {
     let mut v_peak = [0.0; 3];
     let mut a_peak = [0.0; 3];
     let mut prev_q = *start;
     let mut prev_v = [0.0; 3];
-    for q in samples.iter().chain(samples.last()) {
+    for (c, q) in samples.iter().chain(samples.last()).enumerate() {
         for j in 0..3 {
             let v = (q[j] - prev_q[j]) / period;
             v_peak[j] = f64::max(v_peak[j], v.abs());
-            a_peak[j] = f64::max(a_peak[j], ((v - prev_v[j]) / period).abs());
+            if counted(c + 1) {
+                a_peak[j] = f64::max(a_peak[j], ((v - prev_v[j]) / period).abs());
+            }
             prev_v[j] = v;
         }
         prev_q = *q;

@@ -76,6 +76,49 @@ impl JointPath {
         (first, second)
     }
 
+    /// dθ/dλ on each side of sample `i` where the joint path is not smooth
+    /// there: both sides of a corner, the inner side of an end. Each is the
+    /// side's slope carried to the sample with that side's second
+    /// derivative (second-order accurate, where the slope alone is first).
+    /// Empty at a smooth inner sample, where [`Self::derivatives_at`] holds.
+    pub fn one_sided_derivatives(&self, i: usize) -> Vec<[f64; 3]> {
+        let n = self.intervals();
+        if n == 0 {
+            return Vec::new();
+        }
+        let corner = |k: usize| self.corners.binary_search(&k).is_ok();
+        let (end, at_corner) = (i == 0 || i == n, corner(i));
+        if !end && !at_corner {
+            return Vec::new();
+        }
+        let curvature = |a: usize, b: usize| {
+            let (sa, sb) = (self.slope(a), self.slope(b));
+            let h = self.interval_length(a) + self.interval_length(b);
+            [0, 1, 2].map(|j| 2.0 * (sb[j] - sa[j]) / h)
+        };
+        let mut out = Vec::with_capacity(2);
+        if i > 0 {
+            // The incoming side: interval i − 1, curved as it and the one before.
+            let c = if i >= 2 && !corner(i - 1) {
+                curvature(i - 2, i - 1)
+            } else {
+                [0.0; 3]
+            };
+            let (s, h) = (self.slope(i - 1), self.interval_length(i - 1));
+            out.push([0, 1, 2].map(|j| s[j] + 0.5 * h * c[j]));
+        }
+        if i < n {
+            let c = if i + 1 < n && !corner(i + 1) {
+                curvature(i, i + 1)
+            } else {
+                [0.0; 3]
+            };
+            let (s, h) = (self.slope(i), self.interval_length(i));
+            out.push([0, 1, 2].map(|j| s[j] - 0.5 * h * c[j]));
+        }
+        out
+    }
+
     /// Total path length, metres.
     pub fn length(&self) -> f64 {
         self.lambda.last().copied().unwrap_or(0.0)

@@ -18,13 +18,14 @@ mod dominance;
 mod formula;
 pub mod goto;
 mod limits;
+pub mod retime;
 pub mod timing;
 mod topp;
 
 use crate::dynamics::Puma560Dynamics;
 use crate::error::Located;
 use crate::joint_path::JointPath;
-use crate::program::{DominanceSwitch, ProfileKind};
+use crate::program::{DominanceSwitch, ProfileKind, SpeedBound};
 use crate::robot::{MotionLimits, Robot};
 pub use timing::{IntervalTiming, Timing};
 
@@ -88,6 +89,62 @@ pub struct PlannedMove {
     pub dominance_switches: Vec<DominanceSwitch>,
     /// The constant energy held, joules (`constant_energy` only).
     pub energy: Option<f64>,
+    /// `cruise` with acceleration limits: the arc lengths (metres) where the
+    /// start transient ends and the end transient begins. Joint accelerations
+    /// are bounded before the first and after the second.
+    pub transients: Option<(f64, f64)>,
+    /// The velocity-limit curve and the acceleration-feasible bound, thinned.
+    pub speed_bounds: Vec<SpeedBound>,
+    shaping: Shaping,
+}
+
+/// What turns the profile's caps into a time law, kept so that a move can be
+/// retimed locally where its DDA samples exceed a limit.
+#[derive(Debug, Clone, PartialEq)]
+struct Shaping {
+    law: Law,
+    /// Upper bound on x = λ̇² at every node (for [`Law::Formula`]: λ̇ per interval).
+    cap: Vec<f64>,
+    /// Per interval, the factor (≤ 1) on every joint's acceleration limit.
+    scale: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Law {
+    /// No acceleration limits, cruise or time-optimal: eq (24) per interval.
+    Formula,
+    /// No acceleration limits: follow the caps at the nodes.
+    Follow,
+    /// The paper's cruise with constant-acceleration transients.
+    Cruise,
+    /// The fastest motion under the caps and the acceleration limits.
+    TimeOptimal,
+}
+
+impl Law {
+    fn follow_or_optimal(accel: bool) -> Law {
+        if accel { Law::TimeOptimal } else { Law::Follow }
+    }
+}
+
+/// A bound broken at the DDA instants, found by [`retime::excesses`]: which,
+/// by how much, and over which stretch of the path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Excess {
+    pub bound: Bound,
+    /// Observed over allowed (> 1).
+    pub ratio: f64,
+    /// The arc lengths (metres) of the first and last sample the finite difference used.
+    pub lambda: (f64, f64),
+    /// 1-based joint.
+    pub joint: u8,
+}
+
+/// Which limit an [`Excess`] breaks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bound {
+    Velocity,
+    Acceleration,
 }
 
 /// Why a profile cannot be planned.
@@ -153,6 +210,11 @@ pub enum ProfileError {
         period: f64,
     },
     #[error(
+        "at λ = {:.3} mm joint {joint} would exceed its limit {ratio:.6}× on the DDA cycles even after retiming",
+        lambda * 1e3
+    )]
+    LimitNotKept { lambda: f64, joint: u8, ratio: f64 },
+    #[error(
         "the motion cannot pass λ = {:.3} mm: no joint velocity is allowed there",
         lambda * 1e3
     )]
@@ -171,52 +233,130 @@ pub fn plan(
     let bounds = limits::IntervalBounds::new(path, limits);
     let dominance_switches = dominance::switches(path, limits);
     let accel = limits.has_acceleration_limits();
+    let collocated = limits::IntervalBounds::collocated_node_bounds(path, limits);
     let mut energy = None;
-    let timing = match profile {
-        Profile::Cruise | Profile::TimeOptimal if !accel => formula::dominant_joint(path, &bounds),
-        Profile::Cruise => {
-            let x = formula::cruise_with_transients(path, &bounds, limits);
-            node_timing(path, &x)
-        }
-        Profile::TimeOptimal => {
-            let cap = limits::IntervalBounds::collocated_node_bounds(path, limits);
-            let x = topp::time_optimal(path, cap, limits);
-            node_timing(path, &x)
-        }
+    let (law, cap) = match profile {
+        Profile::Cruise | Profile::TimeOptimal if !accel => (Law::Formula, bounds.speed.clone()),
+        Profile::Cruise => (Law::Cruise, bounds.node_bounds()),
+        Profile::TimeOptimal => (Law::TimeOptimal, collocated.clone()),
         Profile::ConstantEnergy {
             energy: level,
             clamp,
         } => {
-            let (target, e) = limits::energy_target(path, &bounds, dynamics, level, clamp)?;
+            let (target, e) =
+                limits::energy_target(path, limits, &collocated, dynamics, level, clamp)?;
             energy = Some(e);
-            speeds_to_timing(path, target, limits, accel)
+            (Law::follow_or_optimal(accel), target)
         }
         Profile::Speed { law, clamp } => {
             let target = limits::speed_target(path, &bounds, limits, law, clamp)?;
-            speeds_to_timing(path, target, limits, accel)
+            (Law::follow_or_optimal(accel), target)
         }
-    }?;
+    };
+    let shaping = Shaping {
+        law,
+        cap,
+        scale: vec![1.0; path.intervals()],
+    };
+    let shaped = shaping.shape(path, limits)?;
+    // The acceleration-feasible bound under the velocity limits: the
+    // time-optimal plan's own controllable set, or one more backward pass.
+    let feasible = match (law, accel) {
+        (_, false) => None,
+        (Law::TimeOptimal, true) if shaping.cap == collocated => shaped.controllable,
+        _ => {
+            Some(topp::time_optimal(path, collocated.clone(), limits, &shaping.scale).controllable)
+        }
+    };
+    let speed_bounds = retime::speed_bounds(path, &collocated, feasible.as_deref());
     Ok(PlannedMove {
-        timing,
+        timing: shaped.timing,
         dominance_switches,
         energy,
+        transients: shaped.transients,
+        speed_bounds,
+        shaping,
     })
 }
 
-/// A target path speed squared at each node, followed exactly without
-/// acceleration limits, or as closely as they allow (the fastest motion below it).
-fn speeds_to_timing(
-    path: &JointPath,
-    target: Vec<f64>,
-    limits: &MotionLimits,
-    accel: bool,
-) -> Result<Timing, Located> {
-    let x = if accel {
-        topp::time_optimal(path, target, limits)
-    } else {
-        target
-    };
-    node_timing(path, &x)
+/// A time law from [`Shaping::shape`].
+struct Shaped {
+    timing: Timing,
+    /// The cruise's transients, as in [`PlannedMove::transients`].
+    transients: Option<(f64, f64)>,
+    /// The time-optimal plan's controllable set.
+    controllable: Option<Vec<f64>>,
+}
+
+impl Shaping {
+    /// The time law from the caps and scales.
+    fn shape(&self, path: &JointPath, limits: &MotionLimits) -> Result<Shaped, Located> {
+        let plain = |timing| Shaped {
+            timing,
+            transients: None,
+            controllable: None,
+        };
+        match self.law {
+            Law::Formula => Ok(plain(formula::dominant_joint(path, &self.cap)?)),
+            Law::Follow => Ok(plain(node_timing(path, &self.cap)?)),
+            Law::TimeOptimal => {
+                let t = topp::time_optimal(path, self.cap.clone(), limits, &self.scale);
+                Ok(Shaped {
+                    controllable: Some(t.controllable),
+                    ..plain(node_timing(path, &t.x)?)
+                })
+            }
+            Law::Cruise => {
+                let c = formula::cruise_with_transients(path, &self.cap, limits, &self.scale);
+                Ok(Shaped {
+                    transients: Some((c.start_ramp_end, c.end_ramp_start)),
+                    ..plain(node_timing(path, &c.x)?)
+                })
+            }
+        }
+    }
+}
+
+impl PlannedMove {
+    /// Slows the move where its DDA samples break a bound (`excess`): lowers
+    /// the cap (velocity) or the acceleration scale (acceleration) on the
+    /// intervals the finite difference spans and their neighbours, by the
+    /// excess ratio and a margin, and plans again. The rest of the move keeps
+    /// its time law, except that a time-optimal plan may need to brake
+    /// earlier for a stretch that became slower.
+    pub fn retime(
+        &mut self,
+        path: &JointPath,
+        limits: &MotionLimits,
+        excess: &[Excess],
+    ) -> Result<(), Located> {
+        let s = &mut self.shaping;
+        for e in excess {
+            let (first, last) = retime::intervals_spanning(path, e.lambda);
+            match (e.bound, s.law) {
+                (Bound::Velocity, Law::Formula) => {
+                    for v in &mut s.cap[first..=last] {
+                        *v *= retime::VELOCITY_MARGIN / e.ratio;
+                    }
+                }
+                (Bound::Velocity, _) => {
+                    let f = (retime::VELOCITY_MARGIN / e.ratio).powi(2);
+                    for x in &mut s.cap[first..=last + 1] {
+                        *x *= f;
+                    }
+                }
+                (Bound::Acceleration, _) => {
+                    for k in &mut s.scale[first..=last] {
+                        *k *= retime::ACCELERATION_MARGIN / e.ratio;
+                    }
+                }
+            }
+        }
+        let shaped = s.shape(path, limits)?;
+        self.timing = shaped.timing;
+        self.transients = shaped.transients;
+        Ok(())
+    }
 }
 
 /// Timing from x = λ̇² at every node, constant path acceleration in between.

@@ -138,47 +138,47 @@ impl IntervalBounds {
 const SLACK: f64 = 1e-9;
 
 /// λ̇² targets of `constant_energy`: λ̇ = sqrt(2E / (q'ᵀ M q')), and the energy used.
+///
+/// The largest energy the velocity limits allow is min over λ and joints of
+/// E_j(λ) = ½ m(λ) θ̇²_j,max / θ'_j(λ)², m = q'ᵀ M(q) q' the energy per unit
+/// λ̇². It is found from the path's joint derivatives, not the samples'
+/// slopes: second-order derivatives at the nodes (one-sided on each side of
+/// a corner and at the ends), and a parabola through the neighbours of every
+/// near-minimal node, whose vertex is the continuous minimum between
+/// samples. So `max` is the continuous optimum at any resolution, not the
+/// grid's, which converges only as the grid gets finer.
 pub fn energy_target(
     path: &JointPath,
-    bounds: &IntervalBounds,
+    limits: &MotionLimits,
+    velocity_cap: &[f64],
     dynamics: &Puma560Dynamics,
     level: EnergyLevel,
     clamp: bool,
 ) -> Result<(Vec<f64>, f64), Located> {
-    let nodes = bounds.node_bounds();
-    // m_i = q'ᵀ M(q) q' at every node: the energy per unit λ̇². The wrist is
-    // lumped into the forearm once, not at every node.
+    let n = velocity_cap.len();
+    // The wrist is lumped into the forearm once, not at every node.
     let arm = dynamics.locked_wrist_arm();
-    let mass: Vec<f64> = (0..nodes.len())
-        .map(|i| {
-            let (d1, _) = path.derivatives_at(i);
+    let limit = energy_limits(
+        path,
+        |i, d1| {
             let qp = Vector3::from(d1);
             (qp.transpose() * arm.inertia(&path.q[i]) * qp)[0]
-        })
-        .collect();
-    // The largest energy node i allows: ½ m_i x_max,i.
-    let (i_min, max_energy) = nodes
-        .iter()
-        .zip(&mass)
-        .map(|(&x, &m)| 0.5 * m * x)
-        .enumerate()
-        .fold(
-            (0, f64::INFINITY),
-            |best, (i, e)| if e < best.1 { (i, e) } else { best },
-        );
+        },
+        &limits.vmax,
+    );
+    let (max_energy, i_min, joint) = limit.minimum;
     let energy = match level {
         EnergyLevel::Max => max_energy,
         EnergyLevel::Joules(e) if !(e.is_finite() && e > 0.0) => {
             return Err(ProfileError::BadEnergy { energy: e }.into());
         }
         EnergyLevel::Joules(e) if e > max_energy * (1.0 + SLACK) && !clamp => {
-            let k = bounds.binding_interval(i_min);
             return Err(Located::at(
                 ProfileError::EnergyTooHigh {
                     energy: e,
                     max_energy,
                     lambda: path.lambda[i_min],
-                    joint: bounds.dominant[k] as u8 + 1,
+                    joint: joint as u8 + 1,
                 },
                 path.segment[i_min],
                 path.lambda[i_min],
@@ -186,12 +186,99 @@ pub fn energy_target(
         }
         EnergyLevel::Joules(e) => e,
     };
-    let target = nodes
-        .iter()
-        .zip(&mass)
-        .map(|(&x, &m)| (2.0 * energy / m).min(x))
+    let target = (0..n)
+        .map(|i| (2.0 * energy / limit.mass[i]).min(velocity_cap[i]))
         .collect();
     Ok((target, energy))
+}
+
+/// The energy per unit λ̇² at every node, and the smallest energy limit:
+/// (joules, node nearest to it, 0-based joint).
+struct EnergyLimits {
+    mass: Vec<f64>,
+    minimum: (f64, usize, usize),
+}
+
+/// E_j at every node from second-order joint derivatives (both one-sided
+/// values at corners and ends, the smaller counting), then refined between
+/// samples around every node within 1 % of the smallest.
+fn energy_limits(
+    path: &JointPath,
+    mass_at: impl Fn(usize, [f64; 3]) -> f64,
+    vmax: &[f64; 3],
+) -> EnergyLimits {
+    let n = path.lambda.len();
+    let e_j = |m: f64, d1: [f64; 3], j: usize| 0.5 * m * (vmax[j] / d1[j]).powi(2);
+    let mut mass = Vec::with_capacity(n);
+    // Per node and joint, the limit; per node whether it is a smooth sample.
+    let mut per_joint = Vec::with_capacity(n);
+    let mut smooth = Vec::with_capacity(n);
+    for i in 0..n {
+        let sides = path.one_sided_derivatives(i);
+        let (d1, _) = path.derivatives_at(i);
+        let m = mass_at(i, d1);
+        mass.push(m);
+        let limits = [0, 1, 2].map(|j| {
+            sides
+                .iter()
+                .map(|&d| e_j(mass_at(i, d), d, j))
+                .fold(e_j(m, d1, j), f64::min)
+        });
+        per_joint.push(limits);
+        smooth.push(sides.is_empty());
+    }
+    let node_min = |i: usize| -> (f64, usize) {
+        let l: &[f64; 3] = &per_joint[i];
+        (0..3).fold(
+            (f64::INFINITY, 0),
+            |b, j| if l[j] < b.0 { (l[j], j) } else { b },
+        )
+    };
+    let mut minimum = (f64::INFINITY, 0, 0);
+    for i in 0..n {
+        let (e, j) = node_min(i);
+        if e < minimum.0 {
+            minimum = (e, i, j);
+        }
+    }
+    let threshold = minimum.0 * 1.01;
+    for i in 1..n.saturating_sub(1) {
+        if !(smooth[i - 1] && smooth[i] && smooth[i + 1]) {
+            continue;
+        }
+        for j in 0..3 {
+            let (a, b, c) = (per_joint[i - 1][j], per_joint[i][j], per_joint[i + 1][j]);
+            if b > threshold || b > a || b > c {
+                continue;
+            }
+            let vertex = parabola_minimum(
+                (path.lambda[i - 1], a),
+                (path.lambda[i], b),
+                (path.lambda[i + 1], c),
+            );
+            if vertex < minimum.0 {
+                minimum = (vertex, i, j);
+            }
+        }
+    }
+    EnergyLimits { mass, minimum }
+}
+
+/// The smallest value of the parabola through three points whose middle one
+/// is lowest; the middle value itself if they are not convex.
+fn parabola_minimum((x0, y0): (f64, f64), (x1, y1): (f64, f64), (x2, y2): (f64, f64)) -> f64 {
+    let (h0, h1) = (x1 - x0, x2 - x1);
+    let (s0, s1) = ((y1 - y0) / h0, (y2 - y1) / h1);
+    let curvature = (s1 - s0) / (h0 + h1); // y = y1 + g (x − x1) + curvature (x − x1)²
+    if !(curvature > 0.0) {
+        return y1;
+    }
+    let g = (h1 * s0 + h0 * s1) / (h0 + h1);
+    let at = -g / (2.0 * curvature);
+    if at.abs() > h0.max(h1) {
+        return y1;
+    }
+    (y1 + g * at + curvature * at * at).min(y1)
 }
 
 /// λ̇² targets of a `speed` profile, checked (or clamped) against the limits.

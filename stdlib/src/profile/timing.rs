@@ -53,6 +53,17 @@ impl Timing {
         Ok(Timing { intervals })
     }
 
+    /// Runs the same path `factor` (≥ 1) times slower: every velocity is
+    /// divided by it and every acceleration by its square.
+    pub fn stretch(&mut self, factor: f64) {
+        for iv in &mut self.intervals {
+            iv.t_start *= factor;
+            iv.duration *= factor;
+            iv.v_start /= factor;
+            iv.v_end /= factor;
+        }
+    }
+
     /// Total duration, seconds.
     pub fn duration(&self) -> f64 {
         self.intervals

@@ -54,20 +54,21 @@ fn interval_derivatives(path: &JointPath) -> Vec<(Derivatives, Derivatives)> {
     out
 }
 
-/// The acceleration constraints of interval `i` at both its ends, plus
+/// The acceleration constraints of interval `i` at both its ends, each limit
+/// times the interval's `scale` (≤ 1 where a retiming tightened it), plus
 /// `x + 2Δu ∈ [lo, hi]`.
 fn constraints(
     path: &JointPath,
     limits: &MotionLimits,
     ((s1, s2), (e1, e2)): (Derivatives, Derivatives),
-    i: usize,
+    (i, scale): (usize, f64),
     next: (f64, f64),
     out: &mut [HalfPlane; MAX_CONSTRAINTS],
 ) -> usize {
     let delta = path.interval_length(i);
     let mut n = 0;
     for j in 0..3 {
-        if let Some(a) = limits.amax[j] {
+        if let Some(a) = limits.amax[j].map(|a| a * scale) {
             // start: θ'u + θ''x; end: θ'u + θ''(x + 2Δu) = (θ' + 2Δθ'')u + θ''x
             let ends = [(s1[j], s2[j]), (e1[j] + 2.0 * delta * e2[j], e2[j])];
             for (alpha, beta) in ends {
@@ -157,9 +158,23 @@ fn max_u(planes: &[HalfPlane], x: f64) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// x = λ̇² at every node of the time-optimal rest-to-rest motion under the
-/// velocity bound `cap` (x ≤ cap_i) and the joint acceleration limits.
-pub fn time_optimal(path: &JointPath, mut cap: Vec<f64>, limits: &MotionLimits) -> Vec<f64> {
+/// The time-optimal motion on a grid: x = λ̇² at every node, and the largest
+/// x at each node from which the end (and every corner) can still be reached
+/// at rest (the controllable set, the acceleration-feasible bound).
+pub struct TimeOptimal {
+    pub x: Vec<f64>,
+    pub controllable: Vec<f64>,
+}
+
+/// The time-optimal rest-to-rest motion under the velocity bound `cap`
+/// (x ≤ cap_i) and the joint acceleration limits, scaled per interval by
+/// `scale` (1 everywhere but where a retiming tightened them).
+pub fn time_optimal(
+    path: &JointPath,
+    mut cap: Vec<f64>,
+    limits: &MotionLimits,
+    scale: &[f64],
+) -> TimeOptimal {
     let n = path.intervals();
     cap[0] = 0.0;
     cap[n] = 0.0;
@@ -180,7 +195,7 @@ pub fn time_optimal(path: &JointPath, mut cap: Vec<f64>, limits: &MotionLimits) 
             path,
             limits,
             derivatives[i],
-            i,
+            (i, scale[i]),
             (0.0, hi[i + 1]),
             &mut planes,
         );
@@ -193,7 +208,7 @@ pub fn time_optimal(path: &JointPath, mut cap: Vec<f64>, limits: &MotionLimits) 
             path,
             limits,
             derivatives[i],
-            i,
+            (i, scale[i]),
             (0.0, hi[i + 1]),
             &mut planes,
         );
@@ -201,5 +216,8 @@ pub fn time_optimal(path: &JointPath, mut cap: Vec<f64>, limits: &MotionLimits) 
         let next = x[i] + 2.0 * path.interval_length(i) * u;
         x[i + 1] = next.clamp(0.0, hi[i + 1]);
     }
-    x
+    TimeOptimal {
+        x,
+        controllable: hi,
+    }
 }
