@@ -45,7 +45,7 @@ fn compile_json_has_the_summary() {
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let s = &v["summary"];
-    assert_eq!(s["cycles"], 446);
+    assert_eq!(s["cycles"], 567);
     assert!(s["duration_s"].as_f64().unwrap() > 6.0);
     assert!(s["dda"]["period_s"].as_f64().unwrap() < 0.015);
     assert_eq!(s["axes"][0]["axis"], 2);
@@ -69,7 +69,7 @@ fn compile_csv_to_file() {
     assert_eq!(code, 0, "{err}");
     let csv = std::fs::read_to_string(&out_path).unwrap();
     assert!(csv.starts_with("cycle,"));
-    assert_eq!(csv.lines().count(), 447);
+    assert_eq!(csv.lines().count(), 568);
 }
 
 #[test]
@@ -78,11 +78,11 @@ fn run_executes_fig3_on_the_simulator_and_writes_the_plots() {
     let dir = plots.display().to_string();
     let (code, out, err) = pmo(&["run", &example("fig3.pmo"), "--plots", &dir]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("446"), "{out}");
+    assert!(out.contains("567"), "{out}");
     assert!(out.contains("14.8444 ms"), "{out}");
     assert!(out.contains("dominant joint"), "{out}");
     assert!(
-        out.contains("executed     on the simulator: 446 of 446 cycles"),
+        out.contains("executed     on the simulator: 567 of 567 cycles"),
         "{out}"
     );
     assert!(out.contains("after settling 0"), "{out}");
@@ -100,7 +100,7 @@ fn run_executes_fig3_on_the_simulator_and_writes_the_plots() {
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["execution"]["outcome"], "completed");
-    assert_eq!(v["execution"]["program_cycles"], 446);
+    assert_eq!(v["execution"]["program_cycles"], 567);
     assert!(v["execution"]["axes"][0]["max_abs_error"].as_u64().unwrap() < 2047);
 }
 

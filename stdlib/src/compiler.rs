@@ -196,7 +196,9 @@ impl MotionCompiler {
                 };
                 return Err(Located::at(error, segment, e.lambda.0));
             }
-            planned.timing_mut().stretch(retime::stretch_for(&excess));
+            let duration = planned.timing().duration();
+            let factor = retime::stretch_for(&excess, samples.q.len(), period, duration);
+            planned.timing_mut().stretch(factor);
         }
     }
 
@@ -310,6 +312,7 @@ impl MotionCompiler {
             CruisePeaks {
                 transient_acceleration: peaks(&self.q, &m.samples.q, period, in_transient).1,
                 cruising_acceleration: peaks(&self.q, &m.samples.q, period, |c| !in_transient(c)).1,
+                transients_m: [start_end, stop_start],
             }
         });
         let mut peak_pulses = [0u32; 3];
@@ -383,7 +386,7 @@ impl Retime for PlannedMove {
         limits: &MotionLimits,
         excess: &[Excess],
     ) -> Result<bool, Located> {
-        self.retime(path, limits, excess).map(|()| true)
+        Ok(self.retime(path, limits, excess))
     }
 }
 

@@ -137,8 +137,11 @@ impl JointPath {
             corners: Vec::new(),
         };
         let mut previous = *start;
-        for &(lambda, point, segment) in &points {
+        for (i, &(lambda, point, segment)) in points.iter().enumerate() {
             let q = solve(robot, &point, &previous).map_err(|e| Located::at(e, segment, lambda))?;
+            if i > 0 {
+                check_continuity(&previous, &q).map_err(|e| Located::at(e, segment, lambda))?;
+            }
             out.lambda.push(lambda);
             out.q.push(q);
             out.segment.push(segment);
@@ -154,6 +157,22 @@ impl JointPath {
             }
         }
         Ok(out)
+    }
+}
+
+/// The largest joint motion between two path samples, radians: more is not a
+/// path followed but a jump of the configuration (the wrist centre passing
+/// next to the joint-1 axis, where θ1 swings through a half turn), which no
+/// finite velocity can follow at the DDA cycles.
+const MAX_SAMPLE_STEP: f64 = 0.25;
+
+fn check_continuity(previous: &[f64; 3], q: &[f64; 3]) -> Result<(), KinematicsError> {
+    match (0..3).find(|&j| (q[j] - previous[j]).abs() > MAX_SAMPLE_STEP) {
+        Some(j) => Err(KinematicsError::Singular {
+            joint: j as u8 + 1,
+            reason: "the configuration jumps here (the path passes too close to a singularity); move the path away from it",
+        }),
+        None => Ok(()),
     }
 }
 

@@ -323,14 +323,11 @@ impl PlannedMove {
     /// intervals the finite difference spans and their neighbours, by the
     /// excess ratio and a margin, and plans again. The rest of the move keeps
     /// its time law, except that a time-optimal plan may need to brake
-    /// earlier for a stretch that became slower.
-    pub fn retime(
-        &mut self,
-        path: &JointPath,
-        limits: &MotionLimits,
-        excess: &[Excess],
-    ) -> Result<(), Located> {
-        let s = &mut self.shaping;
+    /// earlier for a stretch that became slower. Returns false, changing
+    /// nothing, when the slowed plan could not pass somewhere (a stretch
+    /// slowed towards standstill): the caller stretches the whole move instead.
+    pub fn retime(&mut self, path: &JointPath, limits: &MotionLimits, excess: &[Excess]) -> bool {
+        let mut s = self.shaping.clone();
         for e in excess {
             let (first, last) = retime::intervals_spanning(path, e.lambda);
             match (e.bound, s.law) {
@@ -352,10 +349,13 @@ impl PlannedMove {
                 }
             }
         }
-        let shaped = s.shape(path, limits)?;
+        let Ok(shaped) = s.shape(path, limits) else {
+            return false;
+        };
         self.timing = shaped.timing;
         self.transients = shaped.transients;
-        Ok(())
+        self.shaping = s;
+        true
     }
 }
 

@@ -161,6 +161,11 @@ pub struct CruisePeaks {
     pub transient_acceleration: [f64; 3],
     /// Largest |θ̈| per joint while cruising, rad/s².
     pub cruising_acceleration: [f64; 3],
+    /// Arc lengths where the start transient ends and the end transient
+    /// begins, metres: accelerations are bounded before the first and after
+    /// the second (a finite difference counts in a transient when all its
+    /// samples are).
+    pub transients_m: [f64; 2],
 }
 
 /// The path speed the limits allow at one arc length of a move.

@@ -7,23 +7,17 @@
 use pmo_stdlib::compiler::MotionCompiler;
 use pmo_stdlib::geometry::{ArcSpec, Path, PathBuilder, Turn};
 use pmo_stdlib::profile::{ConstantSpeed, EnergyLevel, Profile};
-use pmo_stdlib::program::{ProfileKind, PulseProgram};
+use pmo_stdlib::program::{MoveRecord, ProfileKind, PulseProgram};
 use pmo_stdlib::reference::{fig3_path, paper_card, paper_robot, planar_mm};
 use pmo_stdlib::robot::{MotionLimits, Robot};
 use proptest::prelude::*;
 
-/// Radians per pulse on the tightest axis of the paper's card.
-fn pulse_rad(program: &PulseProgram) -> [f64; 3] {
-    let mut out = [f64::INFINITY; 3];
-    for a in &program.header.axes {
-        out[usize::from(a.joint - 1)] = 1.0 / a.pulses_per_rad().abs();
-    }
-    out
-}
+/// The guarantee of docs/language.md §11 on the planned angles at the DDA
+/// instants: finite-difference velocity within vmax and acceleration within
+/// amax, × (1 + 1e-6), wherever the profile bounds them.
+const LIMIT_TOLERANCE: f64 = 1e-6;
 
 fn check_invariants(program: &PulseProgram, robot: &Robot) {
-    let period = program.header.period_s;
-    let quantum = pulse_rad(program);
     let traj = &program.trajectory;
     assert_eq!(traj.len() as u64, program.cycles() + 1);
     // Pulses sum exactly to the rounded displacement of each axis.
@@ -53,41 +47,81 @@ fn check_invariants(program: &PulseProgram, robot: &Robot) {
             );
         }
     }
-    // Velocity and acceleration at the DDA samples, per move.
     for m in &program.moves {
-        let a = m.start_cycle as usize;
-        let b = a + m.cycles as usize;
-        let mut prev_v = [0.0; 3];
-        for c in a..=b {
-            for j in 0..3 {
-                let v = if c < b {
-                    (traj[c + 1].q[j] - traj[c].q[j]) / period
-                } else {
-                    0.0
-                };
-                let tol_v = quantum[j] / period;
+        check_move_limits(program, m, robot);
+    }
+    check_pulse_rounding(program);
+}
+
+/// Velocity and acceleration of one move at the DDA instants, counting the
+/// rest before and after it.
+fn check_move_limits(program: &PulseProgram, m: &MoveRecord, robot: &Robot) {
+    let period = program.header.period_s;
+    let traj = &program.trajectory;
+    let a = m.start_cycle as usize;
+    let b = a + m.cycles as usize;
+    // Sample c of the move (0 = its start, m.cycles + 1 = the rest after it).
+    let q = |c: usize| traj[(a + c).min(b)].q;
+    let lambda = |c: usize| traj[(a + c).min(b)].lambda.unwrap_or(0.0);
+    let bounds_acceleration = |c: usize| match (m.profile, &m.cruise_peaks) {
+        (ProfileKind::Cruise, Some(peaks)) => {
+            let (lo, hi) = (lambda(c.saturating_sub(2)), lambda(c));
+            let [start_end, stop_start] = peaks.transients_m;
+            hi <= start_end || (lo >= stop_start && c >= 2)
+        }
+        (ProfileKind::Cruise, None) | (ProfileKind::Wait, _) => false,
+        _ => true,
+    };
+    let mut prev_v = [0.0; 3];
+    for c in 1..=m.cycles as usize + 1 {
+        for j in 0..3 {
+            let v = (q(c)[j] - q(c - 1)[j]) / period;
+            assert!(
+                v.abs() <= robot.limits.vmax[j] * (1.0 + LIMIT_TOLERANCE),
+                "move {:?} cycle {c} joint {}: velocity {v}",
+                m.profile,
+                j + 1
+            );
+            let acc = (v - prev_v[j]) / period;
+            if let (true, Some(amax)) = (bounds_acceleration(c), robot.limits.amax[j]) {
                 assert!(
-                    v.abs() <= robot.limits.vmax[j] + tol_v,
-                    "move {:?} cycle {c} joint {}: {v}",
+                    acc.abs() <= amax * (1.0 + LIMIT_TOLERANCE),
+                    "move {:?} cycle {c} of {} joint {}: acceleration {acc} at λ = {}",
                     m.profile,
-                    j + 1
+                    m.cycles,
+                    j + 1,
+                    lambda(c)
                 );
-                let checks_accel =
-                    matches!(m.profile, ProfileKind::TimeOptimal | ProfileKind::Goto);
-                if let (true, Some(amax)) = (checks_accel, robot.limits.amax[j]) {
-                    let acc = (v - prev_v[j]) / period;
-                    // the pulse tolerance of DESIGN.md §3 plus the collocation error of the grid
-                    let tol_a = quantum[j] / (period * period) + 0.02 * amax;
-                    assert!(
-                        acc.abs() <= amax + tol_a,
-                        "move {:?} cycle {c} joint {}: {acc} at λ = {:?} (cycles {a}..{b})",
-                        m.profile,
-                        j + 1,
-                        traj[c].lambda
-                    );
-                }
-                prev_v[j] = v;
             }
+            prev_v[j] = v;
+        }
+    }
+    if let (Some(peaks), true) = (&m.cruise_peaks, robot.limits.has_acceleration_limits()) {
+        for j in 0..3 {
+            if let Some(amax) = robot.limits.amax[j] {
+                assert!(peaks.transient_acceleration[j] <= amax * (1.0 + LIMIT_TOLERANCE));
+            }
+        }
+    }
+}
+
+/// Whole pulses follow the plan within ±1 pulse per cycle and ±2 pulses in a
+/// second difference (docs/language.md §11): counts are rounded, never
+/// truncated per cycle.
+fn check_pulse_rounding(program: &PulseProgram) {
+    let traj = &program.trajectory;
+    for axis in &program.header.axes {
+        let (j, k) = (usize::from(axis.joint - 1), usize::from(axis.axis - 1));
+        let ppr = axis.pulses_per_rad();
+        let mut prev: Option<(f64, i32)> = None;
+        for (c, p) in program.pulses().enumerate() {
+            let planned = (traj[c + 1].q[j] - traj[c].q[j]) * ppr;
+            assert!((f64::from(p[k]) - planned).abs() <= 1.0 + 1e-6, "cycle {c}");
+            if let Some((planned_before, p_before)) = prev {
+                let second = f64::from(p[k] - p_before) - (planned - planned_before);
+                assert!(second.abs() <= 2.0 + 1e-6, "cycle {c}: {second}");
+            }
+            prev = Some((planned, p[k]));
         }
     }
 }
@@ -164,75 +198,164 @@ fn a_failed_move_leaves_the_compiler_unchanged() {
     assert_eq!(c.position(), paper_robot().home);
 }
 
-/// A random planar path of lines and arcs in the comfortable part of the workspace.
-fn random_path() -> impl Strategy<Value = Path> {
-    let step = (50.0..150.0f64, -1.2..1.2f64, any::<bool>(), 1.2..4.0f64);
+/// One step of a random path: length, turn, kind (0 line, 1 radius, 2
+/// centre, 3 via), radius factor, and the rise out of the plane (3-D only).
+type Step = (f64, f64, u8, f64, f64);
+
+/// A random path of lines and arcs of every form (by radius, centre and via
+/// point, corners where the heading jumps) in the comfortable part of the
+/// workspace; in 3-D the segments also rise and fall in x.
+fn random_path(space: bool) -> impl Strategy<Value = Path> {
+    let step = (
+        50.0..150.0f64,
+        -1.2..1.2f64,
+        0u8..4,
+        1.2..4.0f64,
+        -60.0..60.0f64,
+    );
     (
         (300.0..500.0f64, 0.0..250.0f64),
         proptest::collection::vec(step, 1..5),
     )
-        .prop_filter_map("path leaves the workspace", |((y0, z0), steps)| {
-            let mut b = PathBuilder::new(planar_mm(y0, z0));
-            let (mut y, mut z, mut heading) = (y0, z0, 0.0f64);
-            for (len, turn, is_arc, radius_factor) in steps {
-                heading += turn;
-                let (ny, nz) = (y + len * heading.cos(), z + len * heading.sin());
-                if !(250.0..700.0).contains(&ny) || !(-150.0..400.0).contains(&nz) {
-                    return None;
-                }
-                if is_arc {
-                    let spec = ArcSpec::Radius {
-                        radius: len * radius_factor / 2.0 * 1e-3,
-                        turn: if turn > 0.0 { Turn::Ccw } else { Turn::Cw },
-                    };
-                    b.arc_to(planar_mm(ny, nz), spec).ok()?;
-                } else {
-                    b.line_to(planar_mm(ny, nz)).ok()?;
-                }
-                (y, z) = (ny, nz);
-            }
-            b.build().ok()
+        .prop_filter_map("path leaves the workspace", move |((y0, z0), steps)| {
+            build_path(space, y0, z0, &steps)
         })
 }
 
-fn random_limits() -> impl Strategy<Value = MotionLimits> {
+fn build_path(space: bool, y0: f64, z0: f64, steps: &[Step]) -> Option<Path> {
+    let x0 = planar_mm(0.0, 0.0).x * 1e3;
+    let at =
+        |x: f64, y: f64, z: f64| pmo_stdlib::geometry::Point::new(x * 1e-3, y * 1e-3, z * 1e-3);
+    let mut b = PathBuilder::new(at(x0, y0, z0));
+    let (mut x, mut y, mut z, mut heading) = (x0, y0, z0, 0.0f64);
+    for &(len, turn, kind, radius_factor, rise) in steps {
+        heading += turn;
+        let (ny, nz) = (y + len * heading.cos(), z + len * heading.sin());
+        let nx = if space {
+            (x + rise).clamp(-350.0, 50.0)
+        } else {
+            x
+        };
+        if !(250.0..700.0).contains(&ny) || !(-150.0..400.0).contains(&nz) {
+            return None;
+        }
+        let end = at(nx, ny, nz);
+        let sense = if turn > 0.0 { Turn::Ccw } else { Turn::Cw };
+        let radius = len * radius_factor / 2.0;
+        // The centre on the chord's perpendicular bisector, at the radius.
+        let (my, mz) = ((y + ny) / 2.0, (z + nz) / 2.0);
+        let half = len / 2.0;
+        let off = (radius * radius - half * half).max(0.0).sqrt();
+        let (py, pz) = (-(nz - z) / len, (ny - y) / len);
+        let spec = match (kind, space) {
+            (0, _) => None,
+            (1, false) => Some(ArcSpec::Radius {
+                radius: radius * 1e-3,
+                turn: sense,
+            }),
+            (2, false) => Some(ArcSpec::Center {
+                center: at(x, my + off * py, mz + off * pz),
+                turn: sense,
+            }),
+            // A via point off the chord's middle: in 3-D it tilts the arc's plane.
+            _ => Some(ArcSpec::Via {
+                via: at(
+                    (x + nx) / 2.0 + if space { 0.3 * rise } else { 0.0 },
+                    my + 0.3 * half * py,
+                    mz + 0.3 * half * pz,
+                ),
+            }),
+        };
+        match spec {
+            None => b.line_to(end).ok()?,
+            Some(spec) => b.arc_to(end, spec).ok()?,
+        };
+        (x, y, z) = (nx, ny, nz);
+    }
+    b.build().ok()
+}
+
+fn random_limits(space: bool) -> impl Strategy<Value = MotionLimits> {
     (
         0.2..2.0f64,
         0.2..2.0f64,
+        0.2..2.0f64,
+        proptest::option::of(0.5..5.0f64),
         proptest::option::of(0.5..5.0f64),
         proptest::option::of(0.5..5.0f64),
     )
-        .prop_map(|(v2, v3, a2, a3)| MotionLimits {
-            vmax: [0.5, v2, v3],
-            amax: [None, a2, a3],
+        .prop_map(move |(v1, v2, v3, a1, a2, a3)| MotionLimits {
+            vmax: [if space { v1 } else { 0.5 }, v2, v3],
+            amax: [if space { a1 } else { None }, a2, a3],
         })
 }
 
+/// The robot and card for a random path: planar as in the paper, or in
+/// space with joint 1 on axis 1.
+fn random_setup(space: bool, limits: MotionLimits) -> (Robot, pmo_stdlib::compiler::CardSetup) {
+    let mut card = paper_card();
+    let mut robot = Robot {
+        limits,
+        resolution: 1e-3,
+        ..paper_robot()
+    };
+    if space {
+        robot.workspace = pmo_stdlib::robot::Workspace::Space;
+        card.axes.insert(
+            0,
+            pmo_stdlib::program::AxisHeader {
+                axis: 1,
+                joint: 1,
+                gear: 62.61,
+                encoder: 1000,
+                sign: 1,
+                gain: 8,
+            },
+        );
+    }
+    (robot, card)
+}
+
+fn random_profile(which: usize, law: &mut ConstantSpeed) -> Profile<'_> {
+    match which {
+        0 => Profile::Cruise,
+        1 => Profile::TimeOptimal,
+        2 => Profile::ConstantEnergy {
+            energy: EnergyLevel::Max,
+            clamp: false,
+        },
+        3 => Profile::ConstantEnergy {
+            energy: EnergyLevel::Joules(0.05),
+            clamp: true,
+        },
+        _ => Profile::Speed { law, clamp: true },
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(96),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
-    fn random_programs_keep_every_invariant(path in random_path(), limits in random_limits(), which in 0..4usize) {
-        let robot = Robot { limits, resolution: 1e-3, ..paper_robot() };
-        let mut c = MotionCompiler::new(robot.clone(), paper_card()).unwrap();
+    fn random_programs_keep_every_invariant(
+        (space, path, limits) in any::<bool>().prop_flat_map(|space| (Just(space), random_path(space), random_limits(space))),
+        which in 0..5usize,
+    ) {
+        let (robot, card) = random_setup(space, limits);
+        let mut c = MotionCompiler::new(robot.clone(), card).unwrap();
         if c.goto_point(&path.start()).is_err() {
             return Ok(()); // start outside the joint limits: not this test's business
         }
         let mut law = ConstantSpeed(0.03);
-        let profile = match which {
-            0 => Profile::Cruise,
-            1 => Profile::TimeOptimal,
-            2 => Profile::ConstantEnergy { energy: EnergyLevel::Max, clamp: false },
-            _ => Profile::Speed { law: &mut law, clamp: true },
-        };
-        match c.move_path(&path, profile) {
+        match c.move_path(&path, random_profile(which, &mut law)) {
             Ok(_) => check_invariants(c.program(), &robot),
             // Only kinematic failures (limits, reach) may stop a random path.
             Err(e) => prop_assert!(matches!(e.error, pmo_stdlib::MotionError::Kinematics(_)), "{e}"),
         }
     }
 }
-
 #[test]
 fn a_ten_hour_wait_is_one_run() {
     let mut c = MotionCompiler::new(paper_robot(), paper_card()).unwrap();

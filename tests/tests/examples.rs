@@ -16,20 +16,20 @@ type Pin = (
 const PINS: &[Pin] = &[
     (
         "fig3",
-        446,
-        6.620591,
+        567,
+        8.416761,
         &[13957, -3100],
-        &[("goto", 130), ("cruise", 316)],
+        &[("goto", 130), ("cruise", 437)],
     ),
     (
         "profiles",
-        1961,
-        29.109819,
+        1998,
+        29.659061,
         &[-3781, 5066],
         &[
             ("goto", 114),
-            ("cruise", 148),
-            ("time_optimal", 146),
+            ("cruise", 184),
+            ("time_optimal", 147),
             ("wait", 34),
             ("constant_energy", 170),
             ("constant_energy", 153),
@@ -46,10 +46,10 @@ const PINS: &[Pin] = &[
     ),
     (
         "arcs",
-        505,
-        7.496409,
+        649,
+        9.633999,
         &[2884, 3663],
-        &[("goto", 86), ("time_optimal", 281), ("cruise", 138)],
+        &[("goto", 86), ("time_optimal", 281), ("cruise", 282)],
     ),
     (
         "space",

@@ -17,7 +17,7 @@ use crate::program::SpeedBound;
 use crate::robot::MotionLimits;
 
 /// A finite-difference velocity counts as over its limit above vmax × (1 + this).
-pub const VELOCITY_TOLERANCE: f64 = 1e-9;
+pub const VELOCITY_TOLERANCE: f64 = 1e-7;
 /// A finite-difference acceleration counts as over its limit above amax × (1 + this).
 pub const ACCELERATION_TOLERANCE: f64 = 1e-7;
 /// A retimed stretch aims this far below the limit, so that it converges in a
@@ -27,16 +27,22 @@ pub const ACCELERATION_MARGIN: f64 = 1.0 - 1e-4;
 /// Local retiming rounds before the whole move is stretched in time instead.
 pub const LOCAL_ROUNDS: usize = 16;
 
-/// The factor to stretch a move's time by so that these excesses go: time
-/// × c divides velocities by c and accelerations by c².
-pub fn stretch_for(excess: &[Excess]) -> f64 {
-    excess
+/// The factor to stretch a move of `duration` seconds, sampled in `cycles`
+/// DDA cycles of `period`, so that these excesses go. The card sees the move
+/// stretched to whole cycles anyway, so only more cycles slow it down: N′
+/// cycles divide velocities by N′/N and accelerations by its square. N′ is
+/// at least N + 1 and enough for the worst excess.
+pub fn stretch_for(excess: &[Excess], cycles: usize, period: f64, duration: f64) -> f64 {
+    let needed = excess
         .iter()
         .map(|e| match e.bound {
             Bound::Velocity => e.ratio / VELOCITY_MARGIN,
             Bound::Acceleration => (e.ratio / ACCELERATION_MARGIN).sqrt(),
         })
-        .fold(1.0, f64::max)
+        .fold(1.0, f64::max);
+    let cycles = cycles as f64;
+    let target = (cycles * needed).ceil().max(cycles + 1.0);
+    target * period / duration
 }
 
 /// Where the planned angles at the DDA instants break a bound, one
