@@ -15,6 +15,12 @@ It also reports each planner's time per grid point, measured in the same run
 (best of a few repetitions): pmo's time_optimal in a release build against
 toppra's TOPPRA with its default solver.
 
+Then the bar of issue 7: pmo at its default resolution (0.5 mm), the move
+the compiler really makes (retimed where its DDA samples needed it), within
+0.05 % of toppra on a fine grid (0.025 mm, 10^4–4·10^4 points), on every
+path: a line, an arc, fig3, arcs by radius, centre and via point with a full
+circle, and a 3-D path.
+
 Usage: python3 stdlib/scripts/toppra_compare.py [STEP_M ...]
 """
 import json
@@ -55,7 +61,7 @@ for c in cases:
             constraint.JointAccelerationConstraint(np.stack([-a, a], axis=1))]
     inst = algo.TOPPRA(cons, path, gridpoints=ss, parametrizer="ParametrizeConstAccel")
     best = float("inf")
-    for _ in range(3):
+    for _ in range(c.get("repeats", 3)):
         t0 = time.perf_counter()
         res = algo.TOPPRA(cons, path, gridpoints=ss, parametrizer="ParametrizeConstAccel").compute_parameterization(0, 0)
         best = min(best, time.perf_counter() - t0)
@@ -68,17 +74,44 @@ print(json.dumps(out))
     return json.loads(r.stdout)
 
 
+DEFAULT_STEP = "0.0005"
+REFERENCE_STEP = "0.000025"
+
+
+def pmo_cases(step):
+    r = subprocess.run(
+        ["cargo", "run", "-q", "--release", "-p", "pmo-stdlib", "--example", "topp_paths", "--", step],
+        cwd=ROOT, capture_output=True, text=True, check=True)
+    return json.loads(r.stdout)
+
+
+def reference_check(py):
+    """pmo's compiled move at the default resolution against toppra on a fine grid."""
+    ours = {c["name"]: c for c in pmo_cases(DEFAULT_STEP)}
+    fine = pmo_cases(REFERENCE_STEP)
+    for c in fine:
+        c["repeats"] = 1
+    theirs = toppra_durations(py, fine)
+    failed = False
+    print(f"\npmo at {float(DEFAULT_STEP) * 1e3} mm (compiled) against toppra at {float(REFERENCE_STEP) * 1e3} mm")
+    print(f"{'path':6} {'toppra pts':>10} {'pmo s':>10} {'toppra s':>10} {'pmo/toppra':>11}")
+    for c, (t, _) in zip(fine, theirs):
+        mine = ours[c["name"]]["compiled_duration"]
+        ratio = mine / t
+        ok = ratio <= 1.0005
+        failed |= not ok
+        print(f"{c['name']:6} {len(c['lambda']):10d} {mine:10.6f} {t:10.6f} {ratio:11.6f}{'' if ok else '  FAIL (> 1.0005)'}")
+    return failed
+
+
 def main():
-    steps = sys.argv[1:] or ["0.002", "0.0005", "0.00025"]
+    steps = sys.argv[1:] or ["0.002", DEFAULT_STEP, "0.00025"]
     py = ensure_toppra()
     failed = False
     print(f"{'path':6} {'step mm':>8} {'points':>7} {'pmo s':>10} {'toppra s':>10} {'pmo/toppra':>11}"
           f" {'pmo µs/pt':>10} {'toppra µs/pt':>13} {'speed-up':>9}")
     for step in steps:
-        r = subprocess.run(
-            ["cargo", "run", "-q", "--release", "-p", "pmo-stdlib", "--example", "topp_paths", "--", step],
-            cwd=ROOT, capture_output=True, text=True, check=True)
-        cases = json.loads(r.stdout)
+        cases = pmo_cases(step)
         theirs = toppra_durations(py, cases)
         for c, (t, their_cost) in zip(cases, theirs):
             ratio = c["duration"] / t
@@ -89,6 +122,7 @@ def main():
             print(f"{c['name']:6} {float(step) * 1e3:8.2f} {len(c['lambda']):7d} {c['duration']:10.6f} {t:10.6f} {ratio:11.6f}"
                   f" {ours * 1e6:10.3f} {their_cost * 1e6:13.2f} {their_cost / ours:8.0f}x"
                   f"{'' if ok else '  FAIL'}{'' if fine else '  (coarse: not checked)'}")
+    failed |= reference_check(py)
     sys.exit(1 if failed else 0)
 
 

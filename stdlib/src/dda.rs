@@ -68,7 +68,9 @@ pub struct CycleSamples {
     pub lambda: Vec<f64>,
 }
 
-/// Samples `path` under `timing` at j·T, j = 1..=N (eq 28, linear interpolation).
+/// Samples `path` under `timing` at j·T, j = 1..=N (eq 28; between path
+/// samples on the cubic of [`JointPath::interpolate`], not the paper's
+/// straight line).
 ///
 /// The time law is stretched by N·T/t ≥ 1 so that cycle N lands exactly on the
 /// end: that lowers every velocity by the same factor and every acceleration
@@ -95,8 +97,7 @@ pub fn sample(path: &JointPath, timing: &Timing, period: f64) -> CycleSamples {
         }
         let iv = &intervals[k];
         let f = iv.fraction_at(t - iv.t_start);
-        let (a, b) = (path.q[k], path.q[k + 1]);
-        out.q.push([0, 1, 2].map(|m| a[m] + f * (b[m] - a[m])));
+        out.q.push(path.interpolate(k, f));
         out.lambda
             .push(path.lambda[k] + f * path.interval_length(k));
     }

@@ -83,40 +83,88 @@ impl JointPath {
     /// Empty at a smooth inner sample, where [`Self::derivatives_at`] holds.
     pub fn one_sided_derivatives(&self, i: usize) -> Vec<[f64; 3]> {
         let n = self.intervals();
-        if n == 0 {
+        if n == 0 || (i != 0 && i != n && !self.is_corner(i)) {
             return Vec::new();
         }
-        let corner = |k: usize| self.corners.binary_search(&k).is_ok();
-        let (end, at_corner) = (i == 0 || i == n, corner(i));
-        if !end && !at_corner {
-            return Vec::new();
-        }
-        let curvature = |a: usize, b: usize| {
-            let (sa, sb) = (self.slope(a), self.slope(b));
-            let h = self.interval_length(a) + self.interval_length(b);
-            [0, 1, 2].map(|j| 2.0 * (sb[j] - sa[j]) / h)
+        [self.incoming(i), self.outgoing(i)]
+            .into_iter()
+            .flatten()
+            .map(|(d1, _)| d1)
+            .collect()
+    }
+
+    /// Whether sample `i` is where one segment meets the next: the path's
+    /// curvature (and so θ'') may jump there, even where its tangent does not.
+    pub fn is_boundary(&self, i: usize) -> bool {
+        i > 0 && i < self.segment.len() && self.segment[i] != self.segment[i - 1]
+    }
+
+    fn is_corner(&self, i: usize) -> bool {
+        self.corners.binary_search(&i).is_ok()
+    }
+
+    /// θ'' from the slopes of intervals `a` and `a + 1`.
+    fn curvature(&self, a: usize) -> [f64; 3] {
+        let (sa, sb) = (self.slope(a), self.slope(a + 1));
+        let h = self.interval_length(a) + self.interval_length(a + 1);
+        [0, 1, 2].map(|j| 2.0 * (sb[j] - sa[j]) / h)
+    }
+
+    /// (θ', θ'') at sample `i` seen from the interval before it alone,
+    /// curved as that interval and the one before it (when they lie on the
+    /// same smooth stretch); `None` at the start.
+    pub fn incoming(&self, i: usize) -> Option<([f64; 3], [f64; 3])> {
+        let k = i.checked_sub(1)?;
+        let smooth = k >= 1 && !self.is_corner(k) && !self.is_boundary(k);
+        let c = if smooth {
+            self.curvature(k - 1)
+        } else {
+            [0.0; 3]
         };
-        let mut out = Vec::with_capacity(2);
-        if i > 0 {
-            // The incoming side: interval i − 1, curved as it and the one before.
-            let c = if i >= 2 && !corner(i - 1) {
-                curvature(i - 2, i - 1)
-            } else {
-                [0.0; 3]
-            };
-            let (s, h) = (self.slope(i - 1), self.interval_length(i - 1));
-            out.push([0, 1, 2].map(|j| s[j] + 0.5 * h * c[j]));
+        let (s, h) = (self.slope(k), self.interval_length(k));
+        Some(([0, 1, 2].map(|j| s[j] + 0.5 * h * c[j]), c))
+    }
+
+    /// (θ', θ'') at sample `i` seen from the interval after it alone; `None`
+    /// at the end.
+    pub fn outgoing(&self, i: usize) -> Option<([f64; 3], [f64; 3])> {
+        let n = self.intervals();
+        if i >= n {
+            return None;
         }
-        if i < n {
-            let c = if i + 1 < n && !corner(i + 1) {
-                curvature(i, i + 1)
-            } else {
-                [0.0; 3]
-            };
-            let (s, h) = (self.slope(i), self.interval_length(i));
-            out.push([0, 1, 2].map(|j| s[j] - 0.5 * h * c[j]));
-        }
-        out
+        let smooth = i + 1 < n && !self.is_corner(i + 1) && !self.is_boundary(i + 1);
+        let c = if smooth { self.curvature(i) } else { [0.0; 3] };
+        let (s, h) = (self.slope(i), self.interval_length(i));
+        Some(([0, 1, 2].map(|j| s[j] - 0.5 * h * c[j]), c))
+    }
+
+    /// θ at fraction `f` ∈ [0, 1] of interval `k`: the cubic Hermite curve
+    /// through its end samples with their tangents (each side's own at a
+    /// corner or where segments meet). The chord between samples is off the
+    /// true joint path by h²θ''/8, which a DDA cycle's second difference
+    /// divides by T²: enough to exceed an acceleration limit by 0.5 % on a
+    /// circle at 0.5 mm. The cubic is off by O(h⁴) and keeps the samples.
+    pub fn interpolate(&self, k: usize, f: f64) -> [f64; 3] {
+        let (a, b) = (self.q[k], self.q[k + 1]);
+        let h = self.interval_length(k);
+        let start = match self.is_corner(k) || self.is_boundary(k) {
+            true => self.outgoing(k).map(|d| d.0),
+            false => None,
+        };
+        let end = match self.is_corner(k + 1) || self.is_boundary(k + 1) {
+            true => self.incoming(k + 1).map(|d| d.0),
+            false => None,
+        };
+        let ma = start.unwrap_or_else(|| self.derivatives_at(k).0);
+        let mb = end.unwrap_or_else(|| self.derivatives_at(k + 1).0);
+        let (f2, f3) = (f * f, f * f * f);
+        let (h00, h10, h01, h11) = (
+            2.0 * f3 - 3.0 * f2 + 1.0,
+            f3 - 2.0 * f2 + f,
+            3.0 * f2 - 2.0 * f3,
+            f3 - f2,
+        );
+        [0, 1, 2].map(|j| h00 * a[j] + h10 * h * ma[j] + h01 * b[j] + h11 * h * mb[j])
     }
 
     /// Total path length, metres.

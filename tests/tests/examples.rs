@@ -23,13 +23,13 @@ const PINS: &[Pin] = &[
     ),
     (
         "profiles",
-        1998,
-        29.659061,
+        1997,
+        29.644217,
         &[-3781, 5066],
         &[
             ("goto", 114),
             ("cruise", 184),
-            ("time_optimal", 147),
+            ("time_optimal", 146),
             ("wait", 34),
             ("constant_energy", 170),
             ("constant_energy", 153),
@@ -39,10 +39,10 @@ const PINS: &[Pin] = &[
     ),
     (
         "zigzag",
-        2219,
-        32.939668,
+        2220,
+        32.954512,
         &[-1563, 4799],
-        &[("goto", 135), ("time_optimal", 2084)],
+        &[("goto", 135), ("time_optimal", 2085)],
     ),
     (
         "arcs",

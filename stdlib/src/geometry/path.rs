@@ -82,8 +82,24 @@ pub(super) fn check_segment(segment: usize, seg: &Segment) -> Result<(), Geometr
     Ok(())
 }
 
+/// The largest angle an arc turns between two samples, radians: on a tight
+/// arc the resolution shrinks with the radius (0.25 mm on a 50 mm arc at
+/// 0.005 rad), since the joints' curvature — what the time-optimal planner's
+/// grid error grows with — follows the path's.
+const MAX_SAMPLE_ANGLE: f64 = 0.005;
+
+/// Number of equal intervals for a segment at resolution `step`, as f64 so
+/// that absurd counts are caught before any conversion.
+fn segment_intervals(seg: &Segment, step: f64) -> f64 {
+    let step = match seg {
+        Segment::Arc { radius, .. } => step.min(radius * MAX_SAMPLE_ANGLE),
+        Segment::Line { .. } => step,
+    };
+    intervals(seg.length(), step)
+}
+
 /// Number of equal intervals of at most `step` for a segment of length
-/// `len`, as f64 so that absurd counts are caught before any conversion.
+/// `len`.
 fn intervals(len: f64, step: f64) -> f64 {
     let mut k = (len / step).ceil().max(1.0);
     // len / k can still round to just above step; a bounded correction.
@@ -204,7 +220,7 @@ impl Path {
         let count = self
             .segments
             .iter()
-            .map(|seg| intervals(seg.length(), step))
+            .map(|seg| segment_intervals(seg, step))
             .sum::<f64>()
             + 1.0;
         if count > MAX_SAMPLES as f64 {
@@ -224,7 +240,7 @@ impl Path {
     fn walk(&self, step: f64, mut emit: impl FnMut(f64, usize, f64)) {
         for (i, seg) in self.segments.iter().enumerate() {
             let len = seg.length();
-            let k = intervals(len, step) as usize;
+            let k = segment_intervals(seg, step) as usize;
             let h = len / k as f64;
             let base = self.starts[i];
             let next = self.starts[i + 1];

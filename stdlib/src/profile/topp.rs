@@ -32,10 +32,12 @@ const MAX_CONSTRAINTS: usize = 14;
 
 type Derivatives = ([f64; 3], [f64; 3]);
 
-/// dθ/dλ and d²θ/dλ² at the start and at the end of every interval. At a
-/// corner the two sides of the kink differ, so each interval takes its own
-/// side's: the outgoing slope after the corner, the incoming one before it
-/// (the speed at the corner is zero, so the kink itself costs no acceleration).
+/// dθ/dλ and d²θ/dλ² at the start and at the end of every interval. Where
+/// segments meet, the path's curvature jumps (a line into an arc) and at a
+/// corner its tangent does too: there each interval takes its own side's
+/// derivatives, since a finite difference across the junction would average
+/// the two sides and let the tighter one exceed its limit (the speed at a
+/// corner is zero, so the kink itself costs no acceleration).
 fn interval_derivatives(path: &JointPath) -> Vec<(Derivatives, Derivatives)> {
     let nodes: Vec<_> = (0..path.lambda.len())
         .map(|i| path.derivatives_at(i))
@@ -43,12 +45,13 @@ fn interval_derivatives(path: &JointPath) -> Vec<(Derivatives, Derivatives)> {
     let mut out: Vec<_> = (0..path.intervals())
         .map(|i| (nodes[i], nodes[i + 1]))
         .collect();
-    for &c in &path.corners {
-        if c < path.intervals() {
-            out[c].0 = (path.slope(c), nodes[c + 1].1);
+    let junctions = (1..path.intervals()).filter(|&i| path.is_boundary(i));
+    for b in path.corners.iter().copied().chain(junctions) {
+        if let (Some(outgoing), true) = (path.outgoing(b), b < out.len()) {
+            out[b].0 = outgoing;
         }
-        if c > 0 {
-            out[c - 1].1 = (path.slope(c - 1), nodes[c - 1].1);
+        if let (Some(incoming), Some(k)) = (path.incoming(b), b.checked_sub(1)) {
+            out[k].1 = incoming;
         }
     }
     out
