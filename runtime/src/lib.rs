@@ -10,3 +10,4 @@ pub mod exec;
 pub mod plots;
 pub mod session;
 pub mod sim;
+pub mod summary;

@@ -1,0 +1,371 @@
+//! The summary of a compiled program (DESIGN.md §5): the text `pmo run`
+//! prints and the JSON of `pmo compile --format json` and `pmo run --json`.
+//!
+//! The text is for a person at a terminal, so long lists are cut short (a
+//! path with many dominance switches gets a count and the first few); the
+//! JSON is for tools and keeps everything.
+
+use pmo_stdlib::program::{AXES, CruisePeaks, MoveRecord, PulseProgram};
+use pmo_stdlib::robot::MotionLimits;
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// How many dominance switches the text lists before "… and N more".
+pub const SWITCHES_LISTED: usize = 3;
+
+/// The figures people look at, and the JSON summary of `pmo compile`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    pub duration_s: f64,
+    pub cycles: u64,
+    pub dda: DdaSummary,
+    pub axes: Vec<AxisSummary>,
+    pub moves: Vec<MoveSummary>,
+    /// The joint limits the program was planned for (absent in programs
+    /// written before the header recorded them).
+    #[serde(skip)]
+    pub limits: Option<MotionLimits>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct DdaSummary {
+    pub requested_s: f64,
+    pub period_s: f64,
+    pub divisor: u32,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct AxisSummary {
+    pub axis: u8,
+    pub joint: u8,
+    pub net_pulses: i64,
+    pub max_pulses_per_cycle: u32,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct MoveSummary {
+    pub profile: &'static str,
+    pub duration_s: f64,
+    pub cycles: u64,
+    pub net_pulses: [i64; AXES],
+    /// (λ in metres, from joint, to joint) for every change of dominant joint.
+    pub dominance_switches: Vec<(f64, u8, u8)>,
+    /// Peak |θ̇| and |θ̈| of joints 1–3 at the DDA samples (rad/s, rad/s²).
+    pub peak_joint_velocity: [f64; 3],
+    pub peak_joint_acceleration: [f64; 3],
+    /// `cruise` with acceleration limits: the transients' peak |θ̈| per joint
+    /// (bounded by amax) apart from the cruising part's (not bounded by the
+    /// paper's method), rad/s².
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cruise_peaks: Option<CruisePeaks>,
+    /// `constant_energy`: the kinetic energy held, J.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub energy_j: Option<f64>,
+}
+
+impl MoveSummary {
+    fn of(m: &MoveRecord) -> Self {
+        MoveSummary {
+            profile: m.profile.name(),
+            duration_s: m.duration_s,
+            cycles: m.cycles,
+            net_pulses: m.net_pulses,
+            dominance_switches: m
+                .dominance_switches
+                .iter()
+                .map(|s| (s.lambda, s.from_joint, s.to_joint))
+                .collect(),
+            peak_joint_velocity: m.peak_joint_velocity,
+            peak_joint_acceleration: m.peak_joint_acceleration,
+            cruise_peaks: m.cruise_peaks,
+            energy_j: m.energy_j,
+        }
+    }
+
+    /// Joints (0-based) the move turns, the ones its peaks are printed for.
+    fn moving_joints(&self) -> Vec<usize> {
+        (0..3)
+            .filter(|&j| self.peak_joint_velocity[j] > 0.0)
+            .collect()
+    }
+}
+
+impl Summary {
+    pub fn of(p: &PulseProgram) -> Self {
+        let net = p.net_pulses();
+        let peak = p.peak_pulses_per_cycle();
+        Summary {
+            duration_s: p.duration_s(),
+            cycles: p.cycles(),
+            dda: DdaSummary {
+                requested_s: p.header.requested_period_s,
+                period_s: p.header.period_s,
+                divisor: p.header.divisor,
+            },
+            axes: p
+                .header
+                .axes
+                .iter()
+                .map(|a| {
+                    let i = usize::from(a.axis.saturating_sub(1)).min(AXES - 1);
+                    AxisSummary {
+                        axis: a.axis,
+                        joint: a.joint,
+                        net_pulses: net[i],
+                        max_pulses_per_cycle: peak[i],
+                    }
+                })
+                .collect(),
+            moves: p.moves.iter().map(MoveSummary::of).collect(),
+            limits: p.header.robot.as_ref().map(|r| r.limits),
+        }
+    }
+
+    /// The plain-text summary `pmo run` prints.
+    pub fn to_text(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "total time   {:.3} s", self.duration_s);
+        let _ = writeln!(s, "DDA cycles   {}", self.cycles);
+        let _ = writeln!(
+            s,
+            "DDA period   {:.4} ms real ({} ticks), {:.4} ms requested",
+            self.dda.period_s * 1e3,
+            self.dda.divisor,
+            self.dda.requested_s * 1e3
+        );
+        for a in &self.axes {
+            let _ = writeln!(
+                s,
+                "axis {} (joint {})  net {} pulses, peak {} pulses/cycle",
+                a.axis, a.joint, a.net_pulses, a.max_pulses_per_cycle
+            );
+        }
+        for (i, m) in self.moves.iter().enumerate() {
+            let _ = write!(
+                s,
+                "move {:<2} {:<15} {:>8.3} s {:>6} cycles",
+                i + 1,
+                m.profile,
+                m.duration_s,
+                m.cycles
+            );
+            if let Some(e) = m.energy_j {
+                let _ = write!(s, "  energy {} J", significant(e, 4));
+            }
+            s.push('\n');
+            let moving = m.moving_joints();
+            if !moving.is_empty() {
+                let _ = writeln!(
+                    s,
+                    "         peak velocity {}; peak acceleration {}",
+                    per_joint(&moving, &m.peak_joint_velocity, 3, " rad/s"),
+                    per_joint(&moving, &m.peak_joint_acceleration, 3, " rad/s²")
+                );
+                if let Some(c) = &m.cruise_peaks {
+                    s.push_str(&self.cruise_lines(&moving, c));
+                }
+            }
+            if let Some(line) = switches_line(&m.dominance_switches) {
+                let _ = writeln!(s, "         {line}");
+            }
+        }
+        s
+    }
+
+    /// The cruise move's transients (within amax) apart from its cruising
+    /// part (where the paper's method leaves acceleration unbounded).
+    fn cruise_lines(&self, moving: &[usize], c: &CruisePeaks) -> String {
+        let amax = self.limits.map(|l| {
+            let each: Vec<String> = moving
+                .iter()
+                .map(|&j| l.amax[j].map_or("none".into(), |a| a.to_string()))
+                .collect();
+            format!(" (amax {} rad/s²)", each.join(", "))
+        });
+        format!(
+            "         transients peak acceleration {} rad/s²{}\n\
+             \x20        cruising   peak acceleration {} rad/s² (not bounded by the cruise method)\n",
+            per_joint(moving, &c.transient_acceleration, 3, ""),
+            amax.unwrap_or_default(),
+            per_joint(moving, &c.cruising_acceleration, 3, ""),
+        )
+    }
+}
+
+/// "θ2 0.500 rad/s, θ3 0.494 rad/s" for the given joints.
+fn per_joint(joints: &[usize], v: &[f64; 3], decimals: usize, unit: &str) -> String {
+    joints
+        .iter()
+        .map(|&j| format!("θ{} {:.decimals$}{unit}", j + 1, v[j]))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The dominance switches of one move on one line: all of them when few,
+/// else the count, the first [`SWITCHES_LISTED`] and how many more.
+fn switches_line(switches: &[(f64, u8, u8)]) -> Option<String> {
+    let listed: Vec<String> = switches
+        .iter()
+        .take(SWITCHES_LISTED)
+        .enumerate()
+        .map(|(i, (lambda, from, to))| {
+            let at = if i == 0 { "at λ = " } else { "at " };
+            format!("{from} → {to} {at}{:.1} mm", lambda * 1e3)
+        })
+        .collect();
+    let times = match switches.len() {
+        0 => return None,
+        1 => "once".to_string(),
+        n => format!("{n} times"),
+    };
+    let mut line = format!("dominant joint switches {times}: {}", listed.join(", "));
+    let more = switches.len().saturating_sub(SWITCHES_LISTED);
+    if more > 0 {
+        let _ = write!(line, ", … and {more} more (the JSON summary lists all)");
+    }
+    Some(line)
+}
+
+/// `v` to `digits` significant digits: 0.1089, 2.000, 12.35.
+fn significant(v: f64, digits: i32) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let magnitude = v.abs().log10().floor() as i32;
+    let decimals = (digits - 1 - magnitude).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cruise_move(switches: usize) -> MoveSummary {
+        MoveSummary {
+            profile: "cruise",
+            duration_s: 4.691,
+            cycles: 316,
+            net_pulses: [0, 13957, -3100],
+            dominance_switches: (0..switches)
+                .map(|i| (0.1 + 0.01 * i as f64, 2 + (i % 2) as u8, 3 - (i % 2) as u8))
+                .collect(),
+            peak_joint_velocity: [0.0, 0.499, 0.499],
+            peak_joint_acceleration: [0.0, 2.22, 4.435],
+            cruise_peaks: None,
+            energy_j: None,
+        }
+    }
+
+    fn summary(moves: Vec<MoveSummary>, limits: Option<MotionLimits>) -> Summary {
+        Summary {
+            duration_s: 1.0,
+            cycles: 67,
+            dda: DdaSummary {
+                requested_s: 0.015,
+                period_s: 0.0148444,
+                divisor: 29,
+            },
+            axes: Vec::new(),
+            moves,
+            limits,
+        }
+    }
+
+    #[test]
+    fn a_few_switches_are_all_listed_with_their_count() {
+        let text = summary(vec![cruise_move(3)], None).to_text();
+        assert!(
+            text.contains(
+                "dominant joint switches 3 times: 2 → 3 at λ = 100.0 mm, 3 → 2 at 110.0 mm, \
+                 2 → 3 at 120.0 mm\n"
+            ),
+            "{text}"
+        );
+        let one = summary(vec![cruise_move(1)], None).to_text();
+        assert!(
+            one.contains("dominant joint switches once: 2 → 3 at λ = 100.0 mm\n"),
+            "{one}"
+        );
+        assert!(
+            !summary(vec![cruise_move(0)], None)
+                .to_text()
+                .contains("dominant")
+        );
+    }
+
+    #[test]
+    fn many_switches_are_counted_and_cut_short_in_the_text() {
+        let s = summary(vec![cruise_move(40)], None);
+        let text = s.to_text();
+        let line = text.lines().find(|l| l.contains("dominant")).unwrap();
+        assert!(line.contains("switches 40 times"), "{line}");
+        assert!(line.contains("at 120.0 mm, … and 37 more"), "{line}");
+        assert!(!line.contains("130.0 mm"), "{line}");
+        assert_eq!(text.lines().filter(|l| l.contains("dominant")).count(), 1);
+        // The JSON keeps every one of them.
+        let json = serde_json::to_value(&s).unwrap();
+        assert_eq!(
+            json["moves"][0]["dominance_switches"]
+                .as_array()
+                .unwrap()
+                .len(),
+            40
+        );
+    }
+
+    #[test]
+    fn constant_energy_gives_the_energy_held() {
+        let mut m = cruise_move(0);
+        m.profile = "constant_energy";
+        m.energy_j = Some(0.108_934);
+        let s = summary(vec![m], None);
+        let text = s.to_text();
+        let line = text.lines().find(|l| l.starts_with("move 1")).unwrap();
+        assert!(line.ends_with("cycles  energy 0.1089 J"), "{line}");
+        let json = serde_json::to_value(&s).unwrap();
+        assert_eq!(json["moves"][0]["energy_j"], 0.108_934);
+        // Other moves carry no energy key at all.
+        let json = serde_json::to_value(summary(vec![cruise_move(0)], None)).unwrap();
+        assert!(json["moves"][0].get("energy_j").is_none());
+    }
+
+    #[test]
+    fn cruise_transients_are_reported_apart_from_cruising() {
+        let mut m = cruise_move(0);
+        m.cruise_peaks = Some(CruisePeaks {
+            transient_acceleration: [0.0, 0.998, 1.0],
+            cruising_acceleration: [0.0, 0.24, 0.58],
+        });
+        let limits = MotionLimits {
+            vmax: [0.5; 3],
+            amax: [None, Some(1.0), Some(1.0)],
+        };
+        let s = summary(vec![m], Some(limits));
+        let text = s.to_text();
+        assert!(
+            text.contains(
+                "transients peak acceleration θ2 0.998, θ3 1.000 rad/s² (amax 1, 1 rad/s²)\n"
+            ),
+            "{text}"
+        );
+        assert!(
+            text.contains(
+                "cruising   peak acceleration θ2 0.240, θ3 0.580 rad/s² \
+                 (not bounded by the cruise method)\n"
+            ),
+            "{text}"
+        );
+        let json = serde_json::to_value(&s).unwrap();
+        let peaks = &json["moves"][0]["cruise_peaks"];
+        assert_eq!(peaks["transient_acceleration"][2], 1.0);
+        assert_eq!(peaks["cruising_acceleration"][2], 0.58);
+    }
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(significant(0.108_934, 4), "0.1089");
+        assert_eq!(significant(2.0, 4), "2.000");
+        assert_eq!(significant(12.345_6, 4), "12.35");
+        assert_eq!(significant(1234.5, 4), "1234");
+    }
+}
