@@ -20,8 +20,7 @@ fn plot(program: &PulseProgram, trace: &RunTrace, name: &str) -> (PathBuf, Vec<S
         png: true,
         title: format!("{name}.pmo"),
     };
-    let files = write_plots(program, &paper_robot().kinematics, trace, &opts)
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let files = write_plots(program, trace, &opts).unwrap_or_else(|e| panic!("{name}: {e}"));
     for f in &files {
         assert!(std::fs::metadata(f).unwrap().len() > 0, "{}", f.display());
     }

@@ -86,16 +86,17 @@ fn longest_polyline(svg: &str, colour: &str) -> usize {
 fn plan_only_fig3_writes_the_four_plan_figures() {
     let program = fig3_program();
     let dir = out_dir("plan");
-    let files = write_plots(
-        &program,
-        &paper_robot().kinematics,
-        &RunTrace::default(),
-        &options(&dir, false),
-    )
-    .unwrap();
+    let files = write_plots(&program, &RunTrace::default(), &options(&dir, false)).unwrap();
     assert_eq!(
         names(&files),
-        ["path.svg", "joints.svg", "pulses.svg", "speed.svg"]
+        [
+            "path.svg",
+            "joints.svg",
+            "velocity.svg",
+            "acceleration.svg",
+            "pulses.svg",
+            "speed.svg"
+        ]
     );
     for f in &files {
         assert!(f.starts_with(&dir));
@@ -152,13 +153,7 @@ fn executed_fig3_adds_dashed_curves_and_the_following_error() {
         actual_q: Some(&actual),
         following_error: Some(&error),
     };
-    let files = write_plots(
-        &program,
-        &paper_robot().kinematics,
-        &trace,
-        &options(&dir, true),
-    )
-    .unwrap();
+    let files = write_plots(&program, &trace, &options(&dir, true)).unwrap();
     assert_eq!(
         names(&files),
         [
@@ -166,6 +161,10 @@ fn executed_fig3_adds_dashed_curves_and_the_following_error() {
             "path.png",
             "joints.svg",
             "joints.png",
+            "velocity.svg",
+            "velocity.png",
+            "acceleration.svg",
+            "acceleration.png",
             "pulses.svg",
             "pulses.png",
             "following_error.svg",
@@ -193,13 +192,8 @@ fn executed_fig3_adds_dashed_curves_and_the_following_error() {
 fn unwritable_dir_is_an_io_error() {
     let dir = out_dir("blocked");
     std::fs::write(&dir, "a file where the folder should be").unwrap();
-    let err = write_plots(
-        &fig3_program(),
-        &paper_robot().kinematics,
-        &RunTrace::default(),
-        &options(&dir, false),
-    )
-    .unwrap_err();
+    let err =
+        write_plots(&fig3_program(), &RunTrace::default(), &options(&dir, false)).unwrap_err();
     assert!(matches!(err, PlotError::Io { .. }), "{err:?}");
     assert!(err.to_string().contains("cannot write plots"), "{err}");
     let _ = std::fs::remove_file(&dir);
@@ -211,13 +205,7 @@ fn unwritable_dir_is_an_io_error() {
 #[ignore = "writes docs/img; run by hand"]
 fn docs_images() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/img");
-    let files = write_plots(
-        &fig3_program(),
-        &paper_robot().kinematics,
-        &RunTrace::default(),
-        &options(&dir, true),
-    )
-    .unwrap();
+    let files = write_plots(&fig3_program(), &RunTrace::default(), &options(&dir, true)).unwrap();
     for f in files {
         if f.extension().unwrap() == "svg" {
             std::fs::remove_file(f).unwrap();

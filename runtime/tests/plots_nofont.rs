@@ -30,13 +30,7 @@ fn plots_need_no_system_font() {
         png: true,
         title: "nofont.pmo".into(),
     };
-    let files = write_plots(
-        &program,
-        &paper_robot().kinematics,
-        &RunTrace::default(),
-        &opts,
-    )
-    .unwrap();
+    let files = write_plots(&program, &RunTrace::default(), &opts).unwrap();
     assert!(
         files
             .iter()

@@ -15,7 +15,6 @@ use crate::driver::Pcl832Config;
 use crate::exec::{self, ExecOptions, ExecutionReport, Pacing};
 use crate::plots::{self, PlotOptions, RunTrace};
 use crate::sim::SimParams;
-use pmo_stdlib::kinematics::Puma560;
 use pmo_stdlib::program::PulseProgram;
 
 /// Exit code: the program compiled but its execution stopped on a fault.
@@ -201,8 +200,7 @@ fn write_plots(
         png: options.png,
         title,
     };
-    // The runtime has no DH override yet, so the plan used Table 1.
-    plots::write_plots(program, &Puma560::default(), &trace, &opts)
+    plots::write_plots(program, &trace, &opts)
 }
 
 /// `examples/fig3.pmo` → `examples/fig3-plots/`.

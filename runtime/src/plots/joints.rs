@@ -5,6 +5,7 @@
 use super::DrawResult;
 use super::series::Series;
 use super::style::{self, Context};
+use super::thin;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -25,7 +26,7 @@ where
     DB::ErrorType: 'static,
 {
     let joints = data.plotted_joints();
-    let area = ctx.titled(root, &ctx.heading("Joint angles", &data.profiles()))?;
+    let area = ctx.titled(root, "Joint angles", &data.profile_names())?;
     let panels = area.split_evenly((joints.len(), 1));
     let x = style::time_axis(data.time_range(), 2.0 * data.period_s.max(1e-3));
     for (n, (&j, panel)) in joints.iter().zip(&panels).enumerate() {
@@ -49,15 +50,17 @@ where
         style::mesh(&mut chart, &ctx.font, x_desc, &format!("{name} (deg)"))?;
         style::move_boundaries(&mut chart, &data.moves, &ctx.font, n == 0)?;
 
+        let thinned = thin::for_chart(&chart, &planned);
         chart
             .draw_series(LineSeries::new(
-                planned.iter().copied(),
+                thinned.iter().copied(),
                 style::PLANNED.stroke_width(style::LINE_WIDTH),
             ))?
             .label(format!("{name} planned"))
             .legend(style::swatch(style::PLANNED));
         if let Some(executed) = &executed {
-            style::executed_curve(&mut chart, executed, format!("{name} executed"))?;
+            let thinned = thin::for_chart(&chart, executed);
+            style::executed_curve(&mut chart, &thinned, format!("{name} executed"))?;
         }
         let labels = if n == 0 {
             style::label_anchors(&data.moves, y)

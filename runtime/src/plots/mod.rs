@@ -1,6 +1,9 @@
 //! The plots `pmo run` writes (DESIGN.md §5), after the paper's figures:
 //! the wrist-centre path (Fig. 3), θ2(t) and θ3(t) (Figs 4–5), pulses per
-//! cycle per axis (Figs 6–7), plus the following error and the path speed.
+//! cycle per axis (Figs 6–7), plus what a user would otherwise read from
+//! numbers: joint velocity and acceleration against their limits, the
+//! following error at the tool (mm) and on the card (pulses), and the path
+//! speed under the planner's bounds.
 //!
 //! Each figure is drawn once per backend: always SVG, and PNG when asked. The
 //! inputs are the compiled [`PulseProgram`] (the plan) and, when something was
@@ -8,16 +11,20 @@
 //! the simulator's record to it.
 
 mod following_error;
+mod joint_rates;
 mod joints;
 mod path;
+mod path_error;
 mod pulses;
 mod series;
 mod speed;
 mod style;
+mod thin;
+mod title;
 
+use joint_rates::Rate;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use pmo_stdlib::kinematics::Puma560;
 use pmo_stdlib::program::PulseProgram;
 use std::path::{Path, PathBuf};
 
@@ -73,12 +80,14 @@ impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for DrawE
 pub(crate) type DrawResult = Result<(), DrawError>;
 
 /// Writes the figures for `program` (and `trace`, if anything ran) into
-/// `opts.dir`: `path`, `joints`, `pulses`, `speed` (when the program has a
-/// path move) and `following_error` (when the trace has one), as `.svg` and,
-/// with `opts.png`, `.png`. Returns the files written, in that order.
+/// `opts.dir`: `path`, `joints`, `velocity`, `acceleration`, `pulses`,
+/// `following_error` (when the trace has executed angles or error counters)
+/// and `speed` (when the program has a path move), as `.svg` and, with
+/// `opts.png`, `.png`. Returns the files written, in that order. The wrist
+/// centre is computed with the robot the program records (its `dh`
+/// overrides), else the paper's Table 1.
 pub fn write_plots(
     program: &PulseProgram,
-    kinematics: &Puma560,
     trace: &RunTrace,
     opts: &PlotOptions,
 ) -> Result<Vec<PathBuf>, PlotError> {
@@ -87,7 +96,7 @@ pub fn write_plots(
         source,
     })?;
     let font = style::Fonts::find()?;
-    let data = series::Series::new(program, kinematics, trace);
+    let data = series::Series::new(program, trace);
     let ctx = style::Context {
         title: &opts.title,
         font,
@@ -96,9 +105,19 @@ pub fn write_plots(
     let mut figures: Vec<(&str, (u32, u32), Figure)> = vec![
         ("path", path::size(&data), Figure::Path),
         ("joints", joints::size(&data), Figure::Joints),
+        (
+            "velocity",
+            joint_rates::size(&data),
+            Figure::Rate(Rate::Velocity),
+        ),
+        (
+            "acceleration",
+            joint_rates::size(&data),
+            Figure::Rate(Rate::Acceleration),
+        ),
         ("pulses", pulses::size(&data), Figure::Pulses),
     ];
-    if data.following_error.is_some() {
+    if data.following_error.is_some() || data.path_error.is_some() {
         figures.push((
             "following_error",
             following_error::size(&data),
@@ -135,6 +154,7 @@ pub fn write_plots(
 enum Figure {
     Path,
     Joints,
+    Rate(Rate),
     Pulses,
     FollowingError,
     Speed,
@@ -156,6 +176,7 @@ where
         .and_then(|()| match figure {
             Figure::Path => path::draw(root, data, ctx),
             Figure::Joints => joints::draw(root, data, ctx),
+            Figure::Rate(rate) => joint_rates::draw(root, data, ctx, rate),
             Figure::Pulses => pulses::draw(root, data, ctx),
             Figure::FollowingError => following_error::draw(root, data, ctx),
             Figure::Speed => speed::draw(root, data, ctx),

@@ -48,7 +48,8 @@ where
     if data.is_spatial() {
         let area = ctx.titled(
             root,
-            &ctx.heading("Wrist-centre path, two projections", &data.profiles()),
+            "Wrist-centre path, two projections",
+            &data.profile_names(),
         )?;
         let panels = area.split_evenly((1, 2));
         let side = panels[0].titled("side view: (y, z)", ctx.font.panel())?;
@@ -58,7 +59,8 @@ where
     } else {
         let area = ctx.titled(
             root,
-            &ctx.heading("Wrist-centre path in the (y, z) plane", &data.profiles()),
+            "Wrist-centre path in the (y, z) plane",
+            &data.profile_names(),
         )?;
         view(&area, data, &ctx.font, &SIDE)
     }

@@ -4,6 +4,7 @@
 use super::DrawResult;
 use super::series::Series;
 use super::style::{self, Context};
+use super::thin;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -26,15 +27,12 @@ pub fn draw<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let heading = ctx.heading(
-        &format!(
-            "Pulses per DDA cycle (T = {:.3} ms, {} cycles)",
-            data.period_s * 1e3,
-            data.cycles
-        ),
-        &data.profiles(),
+    let heading = format!(
+        "Pulses per DDA cycle (T = {:.3} ms, {} cycles)",
+        data.period_s * 1e3,
+        data.cycles
     );
-    let area = ctx.titled(root, &heading)?;
+    let area = ctx.titled(root, &heading, &data.profile_names())?;
     if data.axes.is_empty() {
         let mut chart = style::chart(&area, (0.0, 1.0), (-1.0, 1.0), None)?;
         style::mesh(&mut chart, &ctx.font, "t (s)", "pulses per cycle")?;
@@ -97,9 +95,10 @@ where
         )?;
         style::move_boundaries(&mut chart, &data.moves, &ctx.font, n == 0)?;
         let colour = style::AXIS_COLOURS[axis % style::AXIS_COLOURS.len()];
+        let thinned = thin::for_chart(&chart, &steps);
         chart
             .draw_series(LineSeries::new(
-                steps.iter().copied(),
+                thinned.iter().copied(),
                 colour.stroke_width(style::LINE_WIDTH),
             ))?
             .label(format!("axis {} pulses", axis + 1))

@@ -1,8 +1,9 @@
 //! The numbers the figures draw, derived once from the program and the trace.
 
-use super::RunTrace;
+use super::{RunTrace, path_error};
 use pmo_stdlib::kinematics::Puma560;
 use pmo_stdlib::program::{AXES, ProfileKind, PulseProgram};
+use pmo_stdlib::robot::MotionLimits;
 
 /// One move's place on the time axis.
 #[derive(Debug, Clone)]
@@ -21,6 +22,32 @@ pub struct SpeedCurve {
     pub index: usize,
     pub profile: ProfileKind,
     pub points: Vec<(f64, f64)>,
+    /// The planner's bounds along the path: (λ mm, velocity-limit curve
+    /// mm/s, acceleration-feasible bound mm/s); empty when not recorded.
+    pub bounds: Vec<(f64, f64, f64)>,
+    /// `constant_energy`: the kinetic energy held, J.
+    pub energy_j: Option<f64>,
+}
+
+/// Finite differences of joint angles θ1..θ3 sampled at the DDA instants:
+/// what the card receives, or what the arm did.
+#[derive(Debug, Clone, Default)]
+pub struct JointRates {
+    /// θ̇ (rad/s) between consecutive samples, at the middle of the interval.
+    pub velocity: Vec<(f64, [f64; 3])>,
+    /// θ̈ (rad/s²) at every sample with a neighbour on both sides.
+    pub acceleration: Vec<(f64, [f64; 3])>,
+}
+
+/// How far the executed wrist centre is from the plan at one instant, mm.
+#[derive(Debug, Clone, Copy)]
+pub struct PathErrorSample {
+    pub t: f64,
+    /// Distance to the nearest point of the planned path.
+    pub off_path: f64,
+    /// Distance to where the plan is at the same instant (includes the lag
+    /// along the path).
+    pub behind: f64,
 }
 
 /// Everything the figures need, in plot units (s, deg, mm, pulses).
@@ -40,6 +67,14 @@ pub struct Series {
     pub planned_wc: Vec<[f64; 3]>,
     /// Executed wrist centre, mm.
     pub actual_wc: Option<Vec<[f64; 3]>>,
+    /// Planned joint velocity and acceleration at the DDA instants.
+    pub planned_rates: JointRates,
+    /// Executed joint velocity and acceleration.
+    pub executed_rates: Option<JointRates>,
+    /// Executed wrist centre against the planned path.
+    pub path_error: Option<Vec<PathErrorSample>>,
+    /// The joint limits the program was planned for, if it records them.
+    pub limits: Option<MotionLimits>,
     /// Joints (0-based) whose planned or executed angle changes.
     pub moving_joints: Vec<usize>,
     /// Card axes in use (0-based), in card-axis order, and the joint each drives (1-based).
@@ -56,7 +91,15 @@ pub struct Series {
 const STILL_RAD: f64 = 1e-9;
 
 impl Series {
-    pub fn new(program: &PulseProgram, kinematics: &Puma560, trace: &RunTrace) -> Self {
+    /// The figures' numbers; the wrist centre from the kinematics the program
+    /// was planned with (its `dh` overrides), else the paper's Table 1.
+    pub fn new(program: &PulseProgram, trace: &RunTrace) -> Self {
+        let default_robot = Puma560::default();
+        let kinematics = program
+            .header
+            .robot
+            .as_ref()
+            .map_or(&default_robot, |r| &r.kinematics);
         let period_s = program.header.period_s;
         let pulses: Vec<[i32; AXES]> = program.pulses().collect();
         let cycles = pulses.len();
@@ -75,9 +118,23 @@ impl Series {
                 .chain(q.iter().enumerate().map(|(k, q)| (cycle_end(k + 1), *q)))
                 .collect()
         });
-        let actual_wc = actual_rad
+        let actual_wc: Option<Vec<[f64; 3]>> = actual_rad
             .as_ref()
             .map(|a| a.iter().map(|(_, q)| wc_mm(kinematics, q)).collect());
+        let planned_rates = JointRates::of(traj.iter().map(|s| (s.t, s.q)));
+        let executed_rates = actual_rad
+            .as_ref()
+            .map(|a| JointRates::of(a.iter().copied()));
+        let path_error = actual_rad.as_ref().zip(actual_wc.as_ref()).map(|(a, wc)| {
+            a.iter()
+                .zip(path_error::along(&planned_wc, wc))
+                .map(|((t, _), (off_path, behind))| PathErrorSample {
+                    t: *t,
+                    off_path,
+                    behind,
+                })
+                .collect()
+        });
         let actual = actual_rad.as_ref().map(|a| {
             a.iter()
                 .map(|(t, q)| (*t, q.map(f64::to_degrees)))
@@ -136,6 +193,10 @@ impl Series {
             actual,
             planned_wc,
             actual_wc,
+            planned_rates,
+            executed_rates,
+            path_error,
+            limits: program.header.robot.as_ref().map(|r| r.limits),
             moving_joints,
             axes,
             pulses,
@@ -175,18 +236,42 @@ impl Series {
         (first, last)
     }
 
-    /// Short description of the moves' profiles for titles, e.g. "goto + cruise".
-    pub fn profiles(&self) -> String {
-        let mut names: Vec<&str> = Vec::new();
-        for m in &self.moves {
-            if names.last() != Some(&m.profile.name()) {
-                names.push(m.profile.name());
-            }
-        }
-        if names.is_empty() {
-            "no moves".into()
-        } else {
-            names.join(" + ")
+    /// The moves' profile names in program order, for titles.
+    pub fn profile_names(&self) -> Vec<&'static str> {
+        self.moves.iter().map(|m| m.profile.name()).collect()
+    }
+}
+
+impl JointRates {
+    /// Differences over the samples' own time steps (uniform on a DDA clock,
+    /// where θ̈ is the usual (θ₊ − 2θ + θ₋)/T²).
+    fn of(samples: impl Iterator<Item = (f64, [f64; 3])>) -> Self {
+        let samples: Vec<(f64, [f64; 3])> = samples.collect();
+        let slope = |(ta, qa): (f64, [f64; 3]), (tb, qb): (f64, [f64; 3])| {
+            let dt = tb - ta;
+            (dt > 0.0).then(|| {
+                (
+                    0.5 * (ta + tb),
+                    std::array::from_fn(|j| (qb[j] - qa[j]) / dt),
+                )
+            })
+        };
+        let velocity = samples
+            .windows(2)
+            .filter_map(|w| slope(w[0], w[1]))
+            .collect();
+        let acceleration = samples
+            .windows(3)
+            .filter_map(|w| {
+                let (ta, va) = slope(w[0], w[1])?;
+                let (tb, vb) = slope(w[1], w[2])?;
+                let dt = tb - ta;
+                Some((w[1].0, std::array::from_fn(|j| (vb[j] - va[j]) / dt)))
+            })
+            .collect();
+        JointRates {
+            velocity,
+            acceleration,
         }
     }
 }
@@ -253,6 +338,12 @@ fn speed_curves(program: &PulseProgram) -> Vec<SpeedCurve> {
                 index: index + 1,
                 profile: m.profile,
                 points,
+                bounds: m
+                    .speed_bounds
+                    .iter()
+                    .map(|b| (b.lambda * 1e3, b.velocity_limit * 1e3, b.feasible * 1e3))
+                    .collect(),
+                energy_j: m.energy_j,
             });
         }
     }

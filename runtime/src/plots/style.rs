@@ -105,32 +105,32 @@ pub struct Context<'a> {
     pub font: Fonts,
 }
 
-impl Context<'_> {
-    /// The figure title: "<what> — <script>", with the profiles when given.
-    pub fn heading(&self, what: &str, detail: &str) -> String {
-        let mut s = what.to_string();
-        if !self.title.is_empty() {
-            s.push_str(" — ");
-            s.push_str(self.title);
-        }
-        if !detail.is_empty() {
-            s.push_str(" (");
-            s.push_str(detail);
-            s.push(')');
-        }
-        s
-    }
+/// Space kept free either side of a figure title, pixels.
+const TITLE_MARGIN: u32 = 12;
 
-    /// Draws the title and returns the area below it.
+impl Context<'_> {
+    /// Draws the title "<what> — <script> (<moves' profiles>)", fitted to the
+    /// figure's width (see [`super::title`]), and returns the area below it.
     pub fn titled<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
-        text: &str,
+        what: &str,
+        moves: &[&str],
     ) -> Result<DrawingArea<DB, Shift>, super::DrawError>
     where
         DB::ErrorType: 'static,
     {
-        Ok(root.titled(text, self.font.title())?)
+        let style = self.font.title();
+        let max_px = root.dim_in_pixel().0.saturating_sub(2 * TITLE_MARGIN);
+        let width = |s: &str| {
+            root.estimate_text_size(s, &style)
+                .map_or(u32::MAX, |(w, _)| w)
+        };
+        let mut area = root.clone();
+        for line in super::title::fit(what, self.title, moves, max_px, width) {
+            area = area.titled(&line, style.clone())?;
+        }
+        Ok(area)
     }
 }
 

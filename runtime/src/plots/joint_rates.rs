@@ -1,0 +1,156 @@
+//! `velocity` and `acceleration`: each moving joint's θ̇(t) or θ̈(t) against
+//! its ±vmax or ±amax, one panel per joint. Planned is the finite difference
+//! of the planned angles at the DDA instants — what the card receives, where
+//! pmo promises the limits hold; executed is the same of the arm's angles.
+//! A user sees at a glance where a profile runs at a limit and by how much
+//! the cruising part of `cruise` exceeds amax, instead of reading peaks.
+
+use super::DrawResult;
+use super::series::{JointRates, Series};
+use super::style::{self, Context};
+use super::thin;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use pmo_stdlib::robot::MotionLimits;
+
+/// Which derivative a figure shows.
+#[derive(Debug, Clone, Copy)]
+pub enum Rate {
+    Velocity,
+    Acceleration,
+}
+
+impl Rate {
+    fn what(self) -> &'static str {
+        match self {
+            Rate::Velocity => "velocity",
+            Rate::Acceleration => "acceleration",
+        }
+    }
+
+    /// The axis label for joint `j` (0-based).
+    fn symbol(self, j: usize) -> String {
+        match self {
+            Rate::Velocity => format!("dθ{}/dt", j + 1),
+            Rate::Acceleration => format!("d²θ{}/dt²", j + 1),
+        }
+    }
+
+    fn unit(self) -> &'static str {
+        match self {
+            Rate::Velocity => "rad/s",
+            Rate::Acceleration => "rad/s²",
+        }
+    }
+
+    fn limit_name(self) -> &'static str {
+        match self {
+            Rate::Velocity => "vmax",
+            Rate::Acceleration => "amax",
+        }
+    }
+
+    fn limit(self, limits: &MotionLimits, j: usize) -> Option<f64> {
+        match self {
+            Rate::Velocity => Some(limits.vmax[j]),
+            Rate::Acceleration => limits.amax[j],
+        }
+    }
+
+    fn samples(self, rates: &JointRates) -> &[(f64, [f64; 3])] {
+        match self {
+            Rate::Velocity => &rates.velocity,
+            Rate::Acceleration => &rates.acceleration,
+        }
+    }
+}
+
+pub fn size(data: &Series) -> (u32, u32) {
+    let panels = data.plotted_joints().len() as u32;
+    (
+        style::WIDTH,
+        style::HEIGHT.max(50 + style::PANEL_HEIGHT * panels),
+    )
+}
+
+pub fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    data: &Series,
+    ctx: &Context,
+    rate: Rate,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let joints = data.plotted_joints();
+    let heading = format!("Joint {} at the DDA instants", rate.what());
+    let area = ctx.titled(root, &heading, &data.profile_names())?;
+    let panels = area.split_evenly((joints.len(), 1));
+    let x = style::time_axis(data.time_range(), 2.0 * data.period_s.max(1e-3));
+    let unit = rate.unit();
+    for (n, (&j, panel)) in joints.iter().zip(&panels).enumerate() {
+        let of_joint = |s: &[(f64, [f64; 3])]| -> Vec<(f64, f64)> {
+            s.iter().map(|(t, v)| (*t, v[j])).collect()
+        };
+        let planned = of_joint(rate.samples(&data.planned_rates));
+        let executed = data
+            .executed_rates
+            .as_ref()
+            .map(|r| of_joint(rate.samples(r)));
+        let limit = data.limits.as_ref().and_then(|l| rate.limit(l, j));
+        let all = || planned.iter().chain(executed.iter().flatten()).copied();
+        let peak = |p: &[(f64, f64)]| p.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
+
+        let mut caption = format!(
+            "joint {} {}: planned peak {:.3} {unit}",
+            j + 1,
+            rate.what(),
+            peak(&planned)
+        );
+        if let Some(e) = &executed {
+            caption.push_str(&format!(", executed peak {:.3} {unit}", peak(e)));
+        }
+        caption.push_str(&match (limit, &data.limits) {
+            (Some(l), _) => format!(", {} {l} {unit}", rate.limit_name()),
+            (None, Some(_)) => format!(", no {} (velocity-limited only)", rate.limit_name()),
+            (None, None) => ", limits not recorded in the program".into(),
+        });
+
+        let b = style::bounds(all().map(|p| p.1).chain([0.0]));
+        let b = style::union(b, limit.map(|l| (-l, l)));
+        let y = style::padded(b, 0.08, 1e-3);
+        let mut chart = style::chart(panel, x, y, Some((&caption, &ctx.font)))?;
+        let x_desc = if n + 1 == joints.len() { "t (s)" } else { "" };
+        style::mesh(
+            &mut chart,
+            &ctx.font,
+            x_desc,
+            &format!("{} ({unit})", rate.symbol(j)),
+        )?;
+        style::move_boundaries(&mut chart, &data.moves, &ctx.font, n == 0)?;
+
+        let thinned = thin::for_chart(&chart, &planned);
+        chart
+            .draw_series(LineSeries::new(
+                thinned.iter().copied(),
+                style::PLANNED.stroke_width(style::LINE_WIDTH),
+            ))?
+            .label("planned (to the card)")
+            .legend(style::swatch(style::PLANNED));
+        if let Some(executed) = &executed {
+            let thinned = thin::for_chart(&chart, executed);
+            style::executed_curve(&mut chart, &thinned, "executed".into())?;
+        }
+        if let Some(l) = limit {
+            style::limit_lines(&mut chart, l, format!("±{} {l} {unit}", rate.limit_name()))?;
+        }
+        let labels = if n == 0 {
+            style::label_anchors(&data.moves, y)
+        } else {
+            Vec::new()
+        };
+        let corner = style::free_corner(all().chain(labels), x, y);
+        style::legend(&mut chart, &ctx.font, corner)?;
+    }
+    Ok(())
+}
