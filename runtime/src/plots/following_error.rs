@@ -89,8 +89,8 @@ where
     let thinned = thin::for_chart(&chart, &off_path);
     chart
         .draw_series(LineSeries::new(
-            thinned.iter().copied(),
-            style::EXECUTED.stroke_width(style::LINE_WIDTH),
+            thinned.points().iter().copied(),
+            style::EXECUTED.stroke_width(thinned.line_width()),
         ))?
         .label("executed: distance to the planned path")
         .legend(style::swatch(style::EXECUTED));
@@ -152,8 +152,8 @@ where
         let thinned = thin::for_chart(&chart, &points);
         chart
             .draw_series(LineSeries::new(
-                thinned.iter().copied(),
-                colour.stroke_width(style::LINE_WIDTH),
+                thinned.points().iter().copied(),
+                colour.stroke_width(thinned.line_width()),
             ))?
             .label(format!("axis {}", a + 1))
             .legend(style::swatch(colour));

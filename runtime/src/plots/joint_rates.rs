@@ -132,8 +132,8 @@ where
         let thinned = thin::for_chart(&chart, &planned);
         chart
             .draw_series(LineSeries::new(
-                thinned.iter().copied(),
-                style::PLANNED.stroke_width(style::LINE_WIDTH),
+                thinned.points().iter().copied(),
+                style::PLANNED.stroke_width(thinned.line_width()),
             ))?
             .label("planned (to the card)")
             .legend(style::swatch(style::PLANNED));

@@ -4,6 +4,7 @@
 
 use super::series::{Series, is_path_move};
 use super::style::{self, Context, Fonts};
+use super::thin;
 use super::{DrawError, DrawResult};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -104,7 +105,7 @@ where
         .filter_map(|m| planned.get(m.first..=m.last.min(planned.len().saturating_sub(1))))
         .collect();
     let underlay = chart.draw_series(LineSeries::new(
-        planned.iter().copied(),
+        thin::for_view(&chart, &planned).points().iter().copied(),
         style::GREY.stroke_width(1),
     ))?;
     if path_moves.len() < data.moves.len() {
@@ -113,8 +114,9 @@ where
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style::GREY));
     }
     for (n, segment) in path_moves.iter().enumerate() {
+        let thinned = thin::for_view(&chart, segment);
         let drawn = chart.draw_series(LineSeries::new(
-            segment.iter().copied(),
+            thinned.points().iter().copied(),
             style::PLANNED.stroke_width(style::LINE_WIDTH + 1),
         ))?;
         if n == 0 {
@@ -124,7 +126,8 @@ where
         }
     }
     if let Some(executed) = &executed {
-        style::executed_curve(&mut chart, executed, "executed".into())?;
+        let thinned = thin::for_view(&chart, executed);
+        style::executed_curve(&mut chart, &thinned, "executed".into())?;
     }
     if let (Some(&start), Some(&end)) = (planned.first(), planned.last()) {
         chart

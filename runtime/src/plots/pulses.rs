@@ -98,8 +98,8 @@ where
         let thinned = thin::for_chart(&chart, &steps);
         chart
             .draw_series(LineSeries::new(
-                thinned.iter().copied(),
-                colour.stroke_width(style::LINE_WIDTH),
+                thinned.points().iter().copied(),
+                colour.stroke_width(thinned.line_width()),
             ))?
             .label(format!("axis {} pulses", axis + 1))
             .legend(style::swatch(colour));

@@ -112,8 +112,8 @@ where
     let thinned = thin::for_chart(&chart, &curve.points);
     chart
         .draw_series(LineSeries::new(
-            thinned.iter().copied(),
-            colour.stroke_width(style::LINE_WIDTH),
+            thinned.points().iter().copied(),
+            colour.stroke_width(thinned.line_width()),
         ))?
         .label(label)
         .legend(style::swatch(colour));

@@ -2,6 +2,7 @@
 //! the move boundaries.
 
 use super::series::MoveSpan;
+use super::thin::Thinned;
 use super::{DrawResult, PlotError};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
@@ -272,24 +273,26 @@ pub fn dashed_swatch(
     }
 }
 
-/// An executed curve: dashed in the executed colour, next to the solid plan.
+/// An executed curve (thinned for the chart): dashed in the executed
+/// colour, next to the solid plan. A thinned curve is drawn solid and thin:
+/// its dashes would be shorter than its samples' spacing, and each dash is an
+/// element of its own in the SVG.
 pub fn executed_curve<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
-    points: &[(f64, f64)],
+    curve: &Thinned<'_>,
     label: String,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
-    chart
-        .draw_series(DashedLineSeries::new(
-            points.iter().copied(),
-            DASH.0,
-            DASH.1,
-            EXECUTED.stroke_width(LINE_WIDTH),
-        ))?
-        .label(label)
-        .legend(dashed_swatch(EXECUTED));
+    let stroke = EXECUTED.stroke_width(curve.line_width());
+    let points = curve.points().iter().copied();
+    let drawn = if curve.is_thinned() {
+        chart.draw_series(LineSeries::new(points, stroke))?
+    } else {
+        chart.draw_series(DashedLineSeries::new(points, DASH.0, DASH.1, stroke))?
+    };
+    drawn.label(label).legend(dashed_swatch(EXECUTED));
     Ok(())
 }
 
@@ -319,6 +322,10 @@ where
     Ok(())
 }
 
+/// Move boundaries closer than this on average (pixels) would only hatch
+/// the chart: a program of hundreds of moves gets none.
+const MIN_BOUNDARY_GAP_PX: f64 = 6.0;
+
 /// Light vertical lines at the move boundaries; with `label`, the profile's
 /// name at the top of each move wide enough to hold it.
 pub fn move_boundaries<DB: DrawingBackend>(
@@ -330,7 +337,8 @@ pub fn move_boundaries<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    if moves.is_empty() {
+    let width_px = chart.plotting_area().dim_in_pixel().0.max(1) as f64;
+    if moves.is_empty() || moves.len() as f64 * MIN_BOUNDARY_GAP_PX > width_px {
         return Ok(());
     }
     let (x_range, y_range) = (chart.x_range(), chart.y_range());
@@ -344,7 +352,6 @@ where
         edges.map(|t| PathElement::new(vec![(t, y0), (t, y1)], GREY.mix(0.45).stroke_width(1))),
     )?;
     if label {
-        let width_px = chart.plotting_area().dim_in_pixel().0.max(1) as f64;
         let per_px = (x_range.end - x_range.start) / width_px;
         let top = y1 - (y1 - y0) * 0.02;
         for m in moves {

@@ -3,9 +3,11 @@
 //! makes SVGs of megabytes without showing more. Every time-series curve goes
 //! through [`for_chart`], which keeps per pixel column the first, the lowest,
 //! the highest and the last sample, so a single-cycle peak stays visible and
-//! the curve still joins its neighbours where it did.
+//! the curve still joins its neighbours where it did. The wrist-centre path
+//! is not a function of x: [`for_view`] drops the samples closer than half a
+//! pixel to the last one kept instead.
 
-use super::style::Chart;
+use super::style::{Chart, LINE_WIDTH};
 use plotters::prelude::DrawingBackend;
 use std::borrow::Cow;
 
@@ -16,10 +18,71 @@ const KEPT_PER_COLUMN: usize = 4;
 pub fn for_chart<'p, DB: DrawingBackend>(
     chart: &Chart<'_, DB>,
     points: &'p [(f64, f64)],
-) -> Cow<'p, [(f64, f64)]> {
+) -> Thinned<'p> {
     let x = chart.x_range();
     let columns = chart.plotting_area().dim_in_pixel().0;
-    per_column(points, (x.start, x.end), columns)
+    Thinned(per_column(points, (x.start, x.end), columns))
+}
+
+/// A curve ready to draw: the samples kept, and whether any were dropped.
+pub struct Thinned<'p>(Cow<'p, [(f64, f64)]>);
+
+impl Thinned<'_> {
+    pub fn points(&self) -> &[(f64, f64)] {
+        &self.0
+    }
+
+    /// Whether samples were dropped, so that the curve is dense.
+    pub fn is_thinned(&self) -> bool {
+        matches!(self.0, Cow::Owned(_))
+    }
+
+    /// The stroke width. A thinned curve zigzags between each column's
+    /// lowest and highest sample; drawn wider than a pixel, the bitmap
+    /// backend's mitred joins at those turns spike far out of the chart. At
+    /// four samples a column, one pixel fills the band anyway.
+    pub fn line_width(&self) -> u32 {
+        if self.is_thinned() { 1 } else { LINE_WIDTH }
+    }
+}
+
+/// A long wrist-centre path without the samples closer than half a pixel to
+/// the last one kept (the first and last are always kept).
+pub fn for_view<'p, DB: DrawingBackend>(
+    chart: &Chart<'_, DB>,
+    points: &'p [(f64, f64)],
+) -> Thinned<'p> {
+    let (w, h) = chart.plotting_area().dim_in_pixel();
+    if points.len() <= KEPT_PER_COLUMN * w.max(h) as usize {
+        return Thinned(Cow::Borrowed(points));
+    }
+    let (x, y) = (chart.x_range(), chart.y_range());
+    let per_px = (
+        (x.end - x.start) / f64::from(w.max(1)),
+        (y.end - y.start) / f64::from(h.max(1)),
+    );
+    Thinned(Cow::Owned(apart(points, per_px, 0.5)))
+}
+
+/// The samples at least `min_px` pixels from the previous one kept, with
+/// `per_px` the units per pixel on each axis; the last sample always.
+fn apart(points: &[(f64, f64)], per_px: (f64, f64), min_px: f64) -> Vec<(f64, f64)> {
+    let mut kept: Vec<(f64, f64)> = Vec::new();
+    for &p in points {
+        let far = kept.last().is_none_or(|&(kx, ky)| {
+            let (dx, dy) = ((p.0 - kx) / per_px.0, (p.1 - ky) / per_px.1);
+            dx.hypot(dy) >= min_px
+        });
+        if far {
+            kept.push(p);
+        }
+    }
+    if let (Some(&last), Some(kept_last)) = (points.last(), kept.last_mut())
+        && *kept_last != last
+    {
+        kept.push(last);
+    }
+    kept
 }
 
 /// `points`, ordered by x, with at most the first, lowest, highest and last
@@ -28,7 +91,7 @@ pub fn for_chart<'p, DB: DrawingBackend>(
 pub fn per_column(points: &[(f64, f64)], x: (f64, f64), columns: u32) -> Cow<'_, [(f64, f64)]> {
     let columns = columns.max(1) as usize;
     let span = x.1 - x.0;
-    if points.len() <= KEPT_PER_COLUMN * columns || !(span > 0.0) {
+    if points.len() <= KEPT_PER_COLUMN * columns || span.is_nan() || span <= 0.0 {
         return Cow::Borrowed(points);
     }
     let column = |px: f64| {
@@ -129,6 +192,18 @@ mod tests {
         assert_eq!(thinned.first(), points.first());
         assert_eq!(thinned.last(), points.last());
         assert!(thinned.windows(2).all(|w| w[0].0 < w[1].0));
+    }
+
+    #[test]
+    fn a_path_keeps_points_half_a_pixel_apart_and_its_ends() {
+        // 10 000 samples along a 100-pixel line, then a 1-pixel hook.
+        let mut points: Vec<(f64, f64)> =
+            (0..=10_000).map(|k| (f64::from(k) * 0.01, 0.0)).collect();
+        points.push((100.0, 0.3));
+        let kept = apart(&points, (1.0, 1.0), 0.5);
+        assert!(kept.len() <= 202, "{}", kept.len());
+        assert_eq!(kept.first(), points.first());
+        assert_eq!(kept.last(), points.last());
     }
 
     #[test]
