@@ -1,6 +1,8 @@
 //! The plots of the paper's experiment: files written, valid SVG, labelled,
 //! the planned path drawn through every DDA instant.
 
+use pmo_runtime::compile::{CompileOptions, compile};
+use pmo_runtime::exec::{ExecOptions, simulate};
 use pmo_runtime::plots::{PlotError, PlotOptions, RunTrace, write_plots};
 use pmo_stdlib::compiler::MotionCompiler;
 use pmo_stdlib::profile::Profile;
@@ -199,13 +201,26 @@ fn unwritable_dir_is_an_io_error() {
     let _ = std::fs::remove_file(&dir);
 }
 
-/// Writes the README's plan-only pictures into docs/img: `cargo test -p
-/// pmo-runtime --test plots_fig3 -- --ignored`.
+/// Writes the README's pictures into docs/img: `examples/fig3.pmo` compiled
+/// and run on the simulator, as `pmo run examples/fig3.pmo --png` draws it.
+/// `cargo test -p pmo-runtime --test plots_fig3 -- --ignored`.
 #[test]
 #[ignore = "writes docs/img; run by hand"]
 fn docs_images() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/img");
-    let files = write_plots(&fig3_program(), &RunTrace::default(), &options(&dir, true)).unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let source = std::fs::read_to_string(root.join("examples/fig3.pmo")).unwrap();
+    let compiled = compile(&source, &CompileOptions::default()).unwrap();
+    let report = simulate(&compiled.program, compiled.sim, &ExecOptions::default()).unwrap();
+    let trace = RunTrace {
+        actual_q: Some(&report.traces.joint_angles),
+        following_error: Some(&report.traces.error),
+    };
+    let files = write_plots(
+        &compiled.program,
+        &trace,
+        &options(&root.join("docs/img"), true),
+    )
+    .unwrap();
     for f in files {
         if f.extension().unwrap() == "svg" {
             std::fs::remove_file(f).unwrap();
