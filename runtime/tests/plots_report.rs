@@ -9,7 +9,7 @@ use pmo_runtime::plots::{PlotOptions, RunTrace, write_plots};
 use pmo_runtime::sim::SimParams;
 use pmo_stdlib::compiler::MotionCompiler;
 use pmo_stdlib::profile::{EnergyLevel, Profile};
-use pmo_stdlib::program::{PulseProgram, SpeedBound};
+use pmo_stdlib::program::{CruisePeaks, PulseProgram, SpeedBound};
 use pmo_stdlib::reference::{fig3_path, paper_card, paper_robot};
 use pmo_stdlib::robot::{MotionLimits, Robot};
 use std::path::{Path, PathBuf};
@@ -87,7 +87,11 @@ const LIMIT: &str = "#707070";
 
 #[test]
 fn joint_velocity_and_acceleration_are_drawn_against_their_limits() {
-    let program = fig3_program(Profile::Cruise);
+    let mut program = fig3_program(Profile::Cruise);
+    program.moves[1].cruise_peaks = Some(CruisePeaks {
+        transient_acceleration: [0.0, 0.998, 1.0],
+        cruising_acceleration: [0.0, 0.24, 0.58],
+    });
     let dir = plot(&program, &RunTrace::default(), "rates", "fig3.pmo");
     let velocity = read(&dir, "velocity.svg");
     let acceleration = read(&dir, "acceleration.svg");
@@ -109,6 +113,15 @@ fn joint_velocity_and_acceleration_are_drawn_against_their_limits() {
     }
     assert!(velocity.contains("dθ2/dt (rad/s)") && velocity.contains("dθ3/dt (rad/s)"));
     assert!(acceleration.contains("d²θ3/dt² (rad/s²)"));
+    // Each joint's cruise transients apart from its cruising part.
+    let notes = texts(&acceleration);
+    for note in [
+        "transients peak 0.998, cruising 0.240 rad/s² (not bounded)",
+        "transients peak 1.000, cruising 0.580 rad/s² (not bounded)",
+    ] {
+        assert!(notes.contains(&note.to_string()), "{notes:?}");
+    }
+    assert!(!velocity.contains("transients peak"));
     // Cruise goes over amax (unbounded while cruising): the caption says by
     // how much, from the same samples the card gets.
     let peak = program.moves[1].peak_joint_acceleration[2];

@@ -65,6 +65,10 @@ impl Rate {
     }
 }
 
+/// How far below the chart's top the cruise notes go, pixels: under the
+/// move names.
+const NOTE_DROP_PX: f64 = 18.0;
+
 pub fn size(data: &Series) -> (u32, u32) {
     let panels = data.plotted_joints().len() as u32;
     (
@@ -144,13 +148,76 @@ where
         if let Some(l) = limit {
             style::limit_lines(&mut chart, l, format!("±{} {l} {unit}", rate.limit_name()))?;
         }
-        let labels = if n == 0 {
+        let mut labels = if n == 0 {
             style::label_anchors(&data.moves, y)
         } else {
             Vec::new()
         };
+        if let Rate::Acceleration = rate {
+            labels.extend(cruise_notes(&mut chart, data, j, ctx)?);
+        }
         let corner = style::free_corner(all().chain(labels), x, y);
         style::legend(&mut chart, &ctx.font, corner)?;
     }
     Ok(())
+}
+
+/// Under each `cruise` move wide enough to hold it, joint `j`'s peak
+/// acceleration in the transients (bounded by amax) apart from the cruising
+/// part's (which the paper's method does not bound). Returns where the notes
+/// are, for the legend to keep clear of them.
+fn cruise_notes<DB: DrawingBackend>(
+    chart: &mut style::Chart<'_, DB>,
+    data: &Series,
+    j: usize,
+    ctx: &Context,
+) -> Result<Vec<(f64, f64)>, super::DrawError>
+where
+    DB::ErrorType: 'static,
+{
+    let (x, y) = (chart.x_range(), chart.y_range());
+    let (w_px, h_px) = chart.plotting_area().dim_in_pixel();
+    let per_px = (x.end - x.start) / f64::from(w_px.max(1));
+    let per_px_y = (y.end - y.start) / f64::from(h_px.max(1));
+    // Below the move's name (see style::move_boundaries), on a light box
+    // that keeps it legible over the curves and limit lines.
+    let top = y.end - NOTE_DROP_PX * per_px_y;
+    let mut anchors = Vec::new();
+    for m in &data.moves {
+        let Some(peaks) = m.cruise_peaks else {
+            continue;
+        };
+        let (t, c) = (
+            peaks.transient_acceleration[j],
+            peaks.cruising_acceleration[j],
+        );
+        let wide = format!("transients peak {t:.3}, cruising {c:.3} rad/s² (not bounded)");
+        let short = format!("transients {t:.2} / cruising {c:.2}");
+        let room = (m.end_t - m.start_t) / per_px - 8.0;
+        let fitting = [wide, short].into_iter().find_map(|text| {
+            let (w, h) = chart
+                .plotting_area()
+                .estimate_text_size(&text, &ctx.font.note())
+                .ok()?;
+            (f64::from(w) <= room).then_some((text, f64::from(w), f64::from(h)))
+        });
+        if let Some((text, w, h)) = fitting {
+            let at = (m.start_t + 4.0 * per_px, top);
+            let corner = (at.0 + (w + 4.0) * per_px, at.1 - (h + 4.0) * per_px_y);
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(at.0 - 2.0 * per_px, at.1), corner],
+                WHITE.mix(0.85).filled(),
+            )))?;
+            chart.draw_series(std::iter::once(Text::new(
+                text,
+                (at.0, at.1 - 2.0 * per_px_y),
+                ctx.font.note(),
+            )))?;
+            // Along the note's width, so that the legend avoids the note
+            // where it is, no more.
+            anchors
+                .extend((0..=10).map(|k| (at.0 + (corner.0 - at.0) * f64::from(k) / 10.0, at.1)));
+        }
+    }
+    Ok(anchors)
 }

@@ -2,7 +2,7 @@
 
 use super::{RunTrace, path_error};
 use pmo_stdlib::kinematics::Puma560;
-use pmo_stdlib::program::{AXES, ProfileKind, PulseProgram};
+use pmo_stdlib::program::{AXES, CruisePeaks, ProfileKind, PulseProgram};
 use pmo_stdlib::robot::MotionLimits;
 
 /// One move's place on the time axis.
@@ -14,6 +14,9 @@ pub struct MoveSpan {
     pub last: usize,
     pub start_t: f64,
     pub end_t: f64,
+    /// `cruise` with acceleration limits: the transients' peaks apart from
+    /// the cruising part's.
+    pub cruise_peaks: Option<CruisePeaks>,
 }
 
 /// The path speed along one path move: (λ mm, dλ/dt mm/s) per cycle.
@@ -179,6 +182,7 @@ impl Series {
                 last: (m.start_cycle + m.cycles) as usize,
                 start_t: cycle_end(m.start_cycle as usize),
                 end_t: cycle_end((m.start_cycle + m.cycles) as usize),
+                cruise_peaks: m.cruise_peaks,
             })
             .collect();
 
