@@ -85,7 +85,7 @@ fn longest_polyline(svg: &str, colour: &str) -> usize {
 }
 
 #[test]
-fn plan_only_fig3_writes_the_four_plan_figures() {
+fn plan_only_fig3_writes_the_plan_figures() {
     let program = fig3_program();
     let dir = out_dir("plan");
     let files = write_plots(&program, &RunTrace::default(), &options(&dir, false)).unwrap();
