@@ -131,6 +131,13 @@ fn joint_velocity_and_acceleration_are_drawn_against_their_limits() {
         "{:?}",
         texts(&acceleration)
     );
+    assert!(
+        texts(&acceleration)
+            .iter()
+            .any(|t| t.starts_with("joint 3: planned peak") && t.contains("; planned over amax at")),
+        "{:?}",
+        texts(&acceleration)
+    );
 }
 
 #[test]

@@ -65,6 +65,9 @@ impl Rate {
     }
 }
 
+/// What "within the limit" allows for rounding, relative (DESIGN.md §3).
+const LIMIT_TOLERANCE: f64 = 1e-6;
+
 /// How far below the chart's top the cruise notes go, pixels: under the
 /// move names.
 const NOTE_DROP_PX: f64 = 18.0;
@@ -105,19 +108,26 @@ where
         let all = || planned.iter().chain(executed.iter().flatten()).copied();
         let peak = |p: &[(f64, f64)]| p.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
 
-        let mut caption = format!(
-            "joint {} {}: planned peak {:.3} {unit}",
-            j + 1,
-            rate.what(),
-            peak(&planned)
-        );
+        let mut caption = format!("joint {}: planned peak {:.3}", j + 1, peak(&planned));
         if let Some(e) = &executed {
-            caption.push_str(&format!(", executed peak {:.3} {unit}", peak(e)));
+            caption.push_str(&format!(", executed {:.3}", peak(e)));
         }
+        caption.push_str(&format!(" {unit}"));
         caption.push_str(&match (limit, &data.limits) {
-            (Some(l), _) => format!(", {} {l} {unit}", rate.limit_name()),
-            (None, Some(_)) => format!(", no {} (velocity-limited only)", rate.limit_name()),
-            (None, None) => ", limits not recorded in the program".into(),
+            (Some(l), _) => {
+                let over = planned
+                    .iter()
+                    .filter(|p| p.1.abs() > l * (1.0 + LIMIT_TOLERANCE))
+                    .count();
+                let name = rate.limit_name();
+                if over > 0 {
+                    format!(" ({name} {l}); planned over {name} at {over} DDA instants")
+                } else {
+                    format!(" ({name} {l}); planned within it")
+                }
+            }
+            (None, Some(_)) => format!("; no {} (velocity-limited only)", rate.limit_name()),
+            (None, None) => "; limits not recorded in the program".into(),
         });
 
         let b = style::bounds(all().map(|p| p.1).chain([0.0]));

@@ -194,7 +194,13 @@ where
         .x_label_area_size(46)
         .y_label_area_size(72);
     if let Some((text, fonts)) = caption {
-        builder.caption(text, fonts.panel());
+        let style = fonts.panel();
+        let max_px = area.dim_in_pixel().0.saturating_sub(2 * TITLE_MARGIN);
+        let width = |s: &str| {
+            area.estimate_text_size(s, &style)
+                .map_or(u32::MAX, |(w, _)| w)
+        };
+        builder.caption(super::title::cut(text, max_px, &width), style.clone());
     }
     Ok(builder.build_cartesian_2d(x.0..x.1, y.0..y.1)?)
 }

@@ -91,8 +91,9 @@ fn detail(runs: &[(&str, usize)], k: usize, moves: usize) -> String {
     format!("({})", items.join(" + "))
 }
 
-/// `text`, or as much of it as fits followed by "…".
-fn cut(text: &str, max_px: u32, width: &impl Fn(&str) -> u32) -> String {
+/// `text`, or as much of it as fits followed by "…" (also for panel
+/// captions, which have one line).
+pub fn cut(text: &str, max_px: u32, width: &impl Fn(&str) -> u32) -> String {
     if width(text) <= max_px {
         return text.to_string();
     }
