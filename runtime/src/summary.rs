@@ -226,8 +226,9 @@ fn switches_line(switches: &[(f64, u8, u8)]) -> Option<String> {
     Some(line)
 }
 
-/// `v` to `digits` significant digits: 0.1089, 2.000, 12.35.
-fn significant(v: f64, digits: i32) -> String {
+/// `v` to `digits` significant digits: 0.1089, 2.000, 12.35 (energies
+/// here and in the plots' legends).
+pub(crate) fn significant(v: f64, digits: i32) -> String {
     if v == 0.0 || !v.is_finite() {
         return format!("{v}");
     }

@@ -107,7 +107,7 @@ where
 
     let mut label = format!("move {}: {}", curve.index, curve.profile.name());
     if let Some(e) = curve.energy_j {
-        label.push_str(&format!(", E = {e:.4} J"));
+        label.push_str(&format!(", E = {} J", crate::summary::significant(e, 4)));
     }
     let thinned = thin::for_chart(&chart, &curve.points);
     chart
