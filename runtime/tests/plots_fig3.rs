@@ -1,6 +1,8 @@
 //! The plots of the paper's experiment: files written, valid SVG, labelled,
 //! the planned path drawn through every DDA instant.
 
+use pmo_runtime::compile::{CompileOptions, compile};
+use pmo_runtime::exec::{ExecOptions, simulate};
 use pmo_runtime::plots::{PlotError, PlotOptions, RunTrace, write_plots};
 use pmo_stdlib::compiler::MotionCompiler;
 use pmo_stdlib::profile::Profile;
@@ -83,19 +85,20 @@ fn longest_polyline(svg: &str, colour: &str) -> usize {
 }
 
 #[test]
-fn plan_only_fig3_writes_the_four_plan_figures() {
+fn plan_only_fig3_writes_the_plan_figures() {
     let program = fig3_program();
     let dir = out_dir("plan");
-    let files = write_plots(
-        &program,
-        &paper_robot().kinematics,
-        &RunTrace::default(),
-        &options(&dir, false),
-    )
-    .unwrap();
+    let files = write_plots(&program, &RunTrace::default(), &options(&dir, false)).unwrap();
     assert_eq!(
         names(&files),
-        ["path.svg", "joints.svg", "pulses.svg", "speed.svg"]
+        [
+            "path.svg",
+            "joints.svg",
+            "velocity.svg",
+            "acceleration.svg",
+            "pulses.svg",
+            "speed.svg"
+        ]
     );
     for f in &files {
         assert!(f.starts_with(&dir));
@@ -152,13 +155,7 @@ fn executed_fig3_adds_dashed_curves_and_the_following_error() {
         actual_q: Some(&actual),
         following_error: Some(&error),
     };
-    let files = write_plots(
-        &program,
-        &paper_robot().kinematics,
-        &trace,
-        &options(&dir, true),
-    )
-    .unwrap();
+    let files = write_plots(&program, &trace, &options(&dir, true)).unwrap();
     assert_eq!(
         names(&files),
         [
@@ -166,6 +163,10 @@ fn executed_fig3_adds_dashed_curves_and_the_following_error() {
             "path.png",
             "joints.svg",
             "joints.png",
+            "velocity.svg",
+            "velocity.png",
+            "acceleration.svg",
+            "acceleration.png",
             "pulses.svg",
             "pulses.png",
             "following_error.svg",
@@ -193,29 +194,31 @@ fn executed_fig3_adds_dashed_curves_and_the_following_error() {
 fn unwritable_dir_is_an_io_error() {
     let dir = out_dir("blocked");
     std::fs::write(&dir, "a file where the folder should be").unwrap();
-    let err = write_plots(
-        &fig3_program(),
-        &paper_robot().kinematics,
-        &RunTrace::default(),
-        &options(&dir, false),
-    )
-    .unwrap_err();
+    let err =
+        write_plots(&fig3_program(), &RunTrace::default(), &options(&dir, false)).unwrap_err();
     assert!(matches!(err, PlotError::Io { .. }), "{err:?}");
     assert!(err.to_string().contains("cannot write plots"), "{err}");
     let _ = std::fs::remove_file(&dir);
 }
 
-/// Writes the README's plan-only pictures into docs/img: `cargo test -p
-/// pmo-runtime --test plots_fig3 -- --ignored`.
+/// Writes the README's pictures into docs/img: `examples/fig3.pmo` compiled
+/// and run on the simulator, as `pmo run examples/fig3.pmo --png` draws it.
+/// `cargo test -p pmo-runtime --test plots_fig3 -- --ignored`.
 #[test]
 #[ignore = "writes docs/img; run by hand"]
 fn docs_images() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/img");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let source = std::fs::read_to_string(root.join("examples/fig3.pmo")).unwrap();
+    let compiled = compile(&source, &CompileOptions::default()).unwrap();
+    let report = simulate(&compiled.program, compiled.sim, &ExecOptions::default()).unwrap();
+    let trace = RunTrace {
+        actual_q: Some(&report.traces.joint_angles),
+        following_error: Some(&report.traces.error),
+    };
     let files = write_plots(
-        &fig3_program(),
-        &paper_robot().kinematics,
-        &RunTrace::default(),
-        &options(&dir, true),
+        &compiled.program,
+        &trace,
+        &options(&root.join("docs/img"), true),
     )
     .unwrap();
     for f in files {
