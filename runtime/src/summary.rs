@@ -336,6 +336,7 @@ mod tests {
         m.cruise_peaks = Some(CruisePeaks {
             transient_acceleration: [0.0, 0.998, 1.0],
             cruising_acceleration: [0.0, 0.24, 0.58],
+            transients_m: [0.1, 0.7],
         });
         let limits = MotionLimits {
             vmax: [0.5; 3],

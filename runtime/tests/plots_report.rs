@@ -91,6 +91,7 @@ fn joint_velocity_and_acceleration_are_drawn_against_their_limits() {
     program.moves[1].cruise_peaks = Some(CruisePeaks {
         transient_acceleration: [0.0, 0.998, 1.0],
         cruising_acceleration: [0.0, 0.24, 0.58],
+        transients_m: [0.1, 0.7],
     });
     let dir = plot(&program, &RunTrace::default(), "rates", "fig3.pmo");
     let velocity = read(&dir, "velocity.svg");
@@ -122,21 +123,17 @@ fn joint_velocity_and_acceleration_are_drawn_against_their_limits() {
         assert!(notes.contains(&note.to_string()), "{notes:?}");
     }
     assert!(!velocity.contains("transients peak"));
-    // Cruise goes over amax (unbounded while cruising): the caption says by
-    // how much, from the same samples the card gets.
+    // fig3's cruise keeps amax in its transients and stays under it while
+    // cruising: the caption gives the peak from the samples the card gets,
+    // and counts no instant over the limit.
     let peak = program.moves[1].peak_joint_acceleration[2];
-    assert!(peak > 1.0, "{peak}");
+    assert!(peak <= 1.0 + 1e-6, "{peak}");
+    let captions = texts(&acceleration);
     assert!(
-        acceleration.contains(&format!("planned peak {peak:.3} rad/s²")),
-        "{:?}",
-        texts(&acceleration)
-    );
-    assert!(
-        texts(&acceleration)
+        captions
             .iter()
-            .any(|t| t.starts_with("joint 3: planned peak") && t.contains("; planned over amax at")),
-        "{:?}",
-        texts(&acceleration)
+            .any(|t| t.starts_with("joint 3: planned peak") && !t.contains("over amax")),
+        "{captions:?}"
     );
 }
 
