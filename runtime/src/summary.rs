@@ -83,12 +83,17 @@ impl MoveSummary {
     }
 
     /// Joints (0-based) the move turns, the ones its peaks are printed for.
+    /// A joint held still can wobble by the last bit of its angle from one
+    /// inverse kinematics to the next (1e-14 rad/s): that is not motion.
     fn moving_joints(&self) -> Vec<usize> {
         (0..3)
-            .filter(|&j| self.peak_joint_velocity[j] > 0.0)
+            .filter(|&j| self.peak_joint_velocity[j] > STILL_RAD_PER_S)
             .collect()
     }
 }
+
+/// Joint speeds below this are rounding, not motion, rad/s.
+const STILL_RAD_PER_S: f64 = 1e-9;
 
 impl Summary {
     pub fn of(p: &PulseProgram) -> Self {
