@@ -96,6 +96,8 @@ pub struct PlannedMove {
     /// The velocity-limit curve and the acceleration-feasible bound, thinned.
     pub speed_bounds: Vec<SpeedBound>,
     shaping: Shaping,
+    /// False once a local retiming failed and left `shaping` unusable.
+    retimable: bool,
 }
 
 /// What turns the profile's caps into a time law, kept so that a move can be
@@ -107,6 +109,8 @@ struct Shaping {
     cap: Vec<f64>,
     /// Per interval, the factor (≤ 1) on every joint's acceleration limit.
     scale: Vec<f64>,
+    /// The last time-optimal solution, for a local re-solve.
+    solved: Option<topp::TimeOptimal>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -253,19 +257,25 @@ pub fn plan(
             (Law::follow_or_optimal(accel), target)
         }
     };
-    let shaping = Shaping {
+    let plain_time_optimal = law == Law::TimeOptimal && energy.is_none() && cap == collocated;
+    let mut shaping = Shaping {
         law,
-        cap,
+        cap: match law {
+            Law::TimeOptimal => topp::with_stops(path, cap),
+            _ => cap,
+        },
         scale: vec![1.0; path.intervals()],
+        solved: None,
     };
-    let shaped = shaping.shape(path, limits)?;
+    let shaped = shaping.shape(path, limits, None)?;
     // The acceleration-feasible bound under the velocity limits: the
     // time-optimal plan's own controllable set, or one more backward pass.
     let feasible = match (law, accel) {
         (_, false) => None,
-        (Law::TimeOptimal, true) if shaping.cap == collocated => shaped.controllable,
+        _ if plain_time_optimal => shaping.solved.as_ref().map(|t| t.controllable.clone()),
         _ => {
-            Some(topp::time_optimal(path, collocated.clone(), limits, &shaping.scale).controllable)
+            let cap = topp::with_stops(path, collocated.clone());
+            Some(topp::controllable(path, &cap, limits, &shaping.scale))
         }
     };
     let speed_bounds = retime::speed_bounds(path, &collocated, feasible.as_deref());
@@ -276,6 +286,7 @@ pub fn plan(
         transients: shaped.transients,
         speed_bounds,
         shaping,
+        retimable: true,
     })
 }
 
@@ -284,27 +295,35 @@ struct Shaped {
     timing: Timing,
     /// The cruise's transients, as in [`PlannedMove::transients`].
     transients: Option<(f64, f64)>,
-    /// The time-optimal plan's controllable set.
-    controllable: Option<Vec<f64>>,
 }
 
 impl Shaping {
-    /// The time law from the caps and scales.
-    fn shape(&self, path: &JointPath, limits: &MotionLimits) -> Result<Shaped, Located> {
+    /// The time law from the caps and scales; `changed` names the intervals
+    /// whose cap or scale changed since the last solve, if only those did.
+    fn shape(
+        &mut self,
+        path: &JointPath,
+        limits: &MotionLimits,
+        changed: Option<(usize, usize)>,
+    ) -> Result<Shaped, Located> {
         let plain = |timing| Shaped {
             timing,
             transients: None,
-            controllable: None,
         };
         match self.law {
             Law::Formula => Ok(plain(formula::dominant_joint(path, &self.cap)?)),
             Law::Follow => Ok(plain(node_timing(path, &self.cap)?)),
             Law::TimeOptimal => {
-                let t = topp::time_optimal(path, self.cap.clone(), limits, &self.scale);
-                Ok(Shaped {
-                    controllable: Some(t.controllable),
-                    ..plain(node_timing(path, &t.x)?)
-                })
+                let solved = match (self.solved.take(), changed) {
+                    (Some(mut t), Some(range)) => {
+                        t.resolve(path, &self.cap, limits, &self.scale, range);
+                        t
+                    }
+                    _ => topp::time_optimal(path, &self.cap, limits, &self.scale),
+                };
+                let timing = node_timing(path, &solved.x);
+                self.solved = Some(solved);
+                Ok(plain(timing?))
             }
             Law::Cruise => {
                 let c = formula::cruise_with_transients(path, &self.cap, limits, &self.scale);
@@ -323,13 +342,21 @@ impl PlannedMove {
     /// intervals the finite difference spans and their neighbours, by the
     /// excess ratio and a margin, and plans again. The rest of the move keeps
     /// its time law, except that a time-optimal plan may need to brake
-    /// earlier for a stretch that became slower. Returns false, changing
-    /// nothing, when the slowed plan could not pass somewhere (a stretch
-    /// slowed towards standstill): the caller stretches the whole move instead.
+    /// earlier for a stretch that became slower. Returns false, leaving the
+    /// time law as it was, when the slowed plan could not pass somewhere (a
+    /// stretch slowed towards standstill); the caller then stretches the
+    /// whole move instead, and every later call returns false too (the
+    /// plan's caps are left half-changed rather than copied beforehand:
+    /// a copy of a long move's plan would cost more than the retiming).
     pub fn retime(&mut self, path: &JointPath, limits: &MotionLimits, excess: &[Excess]) -> bool {
-        let mut s = self.shaping.clone();
+        if !self.retimable {
+            return false;
+        }
+        let s = &mut self.shaping;
+        let mut changed = (usize::MAX, 0);
         for e in excess {
             let (first, last) = retime::intervals_spanning(path, e.lambda);
+            changed = (changed.0.min(first), changed.1.max(last));
             match (e.bound, s.law) {
                 (Bound::Velocity, Law::Formula) => {
                     for v in &mut s.cap[first..=last] {
@@ -349,12 +376,12 @@ impl PlannedMove {
                 }
             }
         }
-        let Ok(shaped) = s.shape(path, limits) else {
+        let Ok(shaped) = s.shape(path, limits, Some(changed)) else {
+            self.retimable = false;
             return false;
         };
         self.timing = shaped.timing;
         self.transients = shaped.transients;
-        self.shaping = s;
         true
     }
 }

@@ -20,7 +20,7 @@ use crate::joint_path::JointPath;
 use crate::robot::MotionLimits;
 
 /// One constraint α·u + β·x ≤ γ.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Default)]
 struct HalfPlane {
     alpha: f64,
     beta: f64,
@@ -163,64 +163,193 @@ fn max_u(planes: &[HalfPlane], x: f64) -> f64 {
 
 /// The time-optimal motion on a grid: x = λ̇² at every node, and the largest
 /// x at each node from which the end (and every corner) can still be reached
-/// at rest (the controllable set, the acceleration-feasible bound).
+/// at rest (the controllable set, the acceleration-feasible bound). Kept
+/// with its inputs' derivatives so that a retiming can re-solve only the
+/// stretch it changed ([`TimeOptimal::resolve`]).
+#[derive(Debug, Clone, PartialEq)]
 pub struct TimeOptimal {
     pub x: Vec<f64>,
     pub controllable: Vec<f64>,
+    derivatives: Vec<(Derivatives, Derivatives)>,
+}
+
+/// `cap` with the nodes where the motion must be at rest set to zero: both
+/// ends, and every corner (a kink in joint space needs an infinite
+/// acceleration at any speed but zero).
+pub fn with_stops(path: &JointPath, mut cap: Vec<f64>) -> Vec<f64> {
+    let n = path.intervals();
+    cap[0] = 0.0;
+    cap[n] = 0.0;
+    for &i in &path.corners {
+        cap[i] = 0.0;
+    }
+    cap
 }
 
 /// The time-optimal rest-to-rest motion under the velocity bound `cap`
-/// (x ≤ cap_i) and the joint acceleration limits, scaled per interval by
-/// `scale` (1 everywhere but where a retiming tightened them).
+/// (x ≤ cap_i, stops already zero: [`with_stops`]) and the joint
+/// acceleration limits, scaled per interval by `scale` (1 everywhere but
+/// where a retiming tightened them).
 pub fn time_optimal(
     path: &JointPath,
-    mut cap: Vec<f64>,
+    cap: &[f64],
     limits: &MotionLimits,
     scale: &[f64],
 ) -> TimeOptimal {
     let n = path.intervals();
-    cap[0] = 0.0;
-    cap[n] = 0.0;
-    // A kink in joint space needs an infinite acceleration at any speed but zero.
-    for &i in &path.corners {
-        cap[i] = 0.0;
-    }
-    let derivatives = interval_derivatives(path);
-    // Backward pass: controllable sets K_i = [0, hi_i].
-    let mut hi = vec![0.0; n + 1];
-    let mut planes = [HalfPlane {
-        alpha: 0.0,
-        beta: 0.0,
-        gamma: 0.0,
-    }; MAX_CONSTRAINTS];
-    for i in (0..n).rev() {
-        let m = constraints(
+    let mut t = TimeOptimal {
+        x: vec![0.0; n + 1],
+        controllable: vec![0.0; n + 1],
+        derivatives: interval_derivatives(path),
+    };
+    t.backward(path, cap, limits, scale, n, None);
+    t.forward(path, limits, scale, 0, None);
+    t
+}
+
+impl TimeOptimal {
+    /// Solves again after `cap` or `scale` changed on intervals
+    /// `first..=last` only. Below them the controllable sets change only
+    /// until a node's set comes out as before, and after them the forward
+    /// pass rejoins the old motion at the first node where it meets it
+    /// again: both passes stop there, since from equal inputs the rest is
+    /// the same. A local retiming then costs its stretch, not the path.
+    pub fn resolve(
+        &mut self,
+        path: &JointPath,
+        cap: &[f64],
+        limits: &MotionLimits,
+        scale: &[f64],
+        (first, last): (usize, usize),
+    ) {
+        let n = path.intervals();
+        let changed_from = self.backward(path, cap, limits, scale, (last + 2).min(n), Some(first));
+        self.forward(
             path,
             limits,
-            derivatives[i],
-            (i, scale[i]),
-            (0.0, hi[i + 1]),
-            &mut planes,
+            scale,
+            changed_from.saturating_sub(1),
+            Some(last + 1),
         );
-        hi[i] = largest_feasible_x(&planes[..m], cap[i]);
     }
-    // Forward pass: greatest admissible acceleration, staying controllable.
-    let mut x = vec![0.0; n + 1];
-    for i in 0..n {
-        let m = constraints(
-            path,
-            limits,
-            derivatives[i],
-            (i, scale[i]),
-            (0.0, hi[i + 1]),
-            &mut planes,
+
+    /// Controllable sets from node `top` − 1 down to 0 (hi_n = 0, rest at
+    /// the end). With `settle_below = Some(a)`, stops below node `a` at the
+    /// first node whose set is unchanged. Returns the lowest node recomputed.
+    fn backward(
+        &mut self,
+        path: &JointPath,
+        cap: &[f64],
+        limits: &MotionLimits,
+        scale: &[f64],
+        top: usize,
+        settle_below: Option<usize>,
+    ) -> usize {
+        let mut planes = [HalfPlane::default(); MAX_CONSTRAINTS];
+        let hi = &mut self.controllable;
+        for i in (0..top).rev() {
+            let m = constraints(
+                path,
+                limits,
+                self.derivatives[i],
+                (i, scale[i]),
+                (0.0, hi[i + 1]),
+                &mut planes,
+            );
+            let new = largest_feasible_x(&planes[..m], cap[i]);
+            if settle_below.is_some_and(|a| i < a) && new == hi[i] {
+                return i + 1;
+            }
+            hi[i] = new;
+        }
+        0
+    }
+
+    /// The greatest admissible acceleration at every node from `from` on,
+    /// staying controllable. With `rejoin_after = Some(b)`, stops after node
+    /// `b` at the first node where the motion is as before.
+    fn forward(
+        &mut self,
+        path: &JointPath,
+        limits: &MotionLimits,
+        scale: &[f64],
+        from: usize,
+        rejoin_after: Option<usize>,
+    ) {
+        let mut planes = [HalfPlane::default(); MAX_CONSTRAINTS];
+        let (x, hi) = (&mut self.x, &self.controllable);
+        for i in from..path.intervals() {
+            let m = constraints(
+                path,
+                limits,
+                self.derivatives[i],
+                (i, scale[i]),
+                (0.0, hi[i + 1]),
+                &mut planes,
+            );
+            let u = max_u(&planes[..m], x[i]);
+            let next = (x[i] + 2.0 * path.interval_length(i) * u).clamp(0.0, hi[i + 1]);
+            if rejoin_after.is_some_and(|b| i + 1 > b) && next == x[i + 1] {
+                return;
+            }
+            x[i + 1] = next;
+        }
+    }
+}
+
+/// The controllable sets alone (the backward pass) under `cap` (stops
+/// zero) and the (scaled) acceleration limits.
+pub fn controllable(
+    path: &JointPath,
+    cap: &[f64],
+    limits: &MotionLimits,
+    scale: &[f64],
+) -> Vec<f64> {
+    let n = path.intervals();
+    let mut t = TimeOptimal {
+        x: Vec::new(),
+        controllable: vec![0.0; n + 1],
+        derivatives: interval_derivatives(path),
+    };
+    t.backward(path, cap, limits, scale, n, None);
+    t.controllable
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::{fig3_path, paper_robot};
+    use crate::robot::{MotionLimits, Robot};
+
+    /// A local re-solve gives exactly what a whole solve with the same
+    /// inputs gives, for a tightened stretch anywhere on the path.
+    #[test]
+    fn resolve_equals_a_whole_solve() {
+        let robot = Robot {
+            limits: MotionLimits {
+                vmax: [0.5; 3],
+                amax: [Some(1.0); 3],
+            },
+            ..paper_robot()
+        };
+        let jp = JointPath::sample(&robot, &fig3_path().unwrap(), &robot.home).unwrap();
+        let limits = &robot.limits;
+        let cap = with_stops(
+            &jp,
+            super::super::limits::IntervalBounds::collocated_node_bounds(&jp, limits),
         );
-        let u = max_u(&planes[..m], x[i]);
-        let next = x[i] + 2.0 * path.interval_length(i) * u;
-        x[i + 1] = next.clamp(0.0, hi[i + 1]);
-    }
-    TimeOptimal {
-        x,
-        controllable: hi,
+        let n = jp.intervals();
+        for (first, last, factor) in [(10, 14, 0.9), (n / 2, n / 2 + 3, 0.7), (n - 6, n - 1, 0.95)]
+        {
+            let mut scale = vec![1.0; n];
+            let mut local = time_optimal(&jp, &cap, limits, &scale);
+            for k in first..=last {
+                scale[k] *= factor;
+            }
+            local.resolve(&jp, &cap, limits, &scale, (first, last));
+            let whole = time_optimal(&jp, &cap, limits, &scale);
+            assert_eq!(local.x, whole.x, "stretch {first}..={last}");
+            assert_eq!(local.controllable, whole.controllable);
+        }
     }
 }
