@@ -113,6 +113,12 @@ codes! {
     EMPTY_VALUE = "E0213" "empty-value" Error,
         "`{0}` needs a value",
         help "for example `{1}`";
+    TOO_DEEPLY_NESTED = "E0214" "too-deeply-nested" Error,
+        "this `{0}` is nested more than {1} levels deep",
+        help "pmo reads at most {1} nested brackets and blocks; move the inner part into a function or a `let`";
+    TOO_MANY_DIAGNOSTICS = "E0215" "too-many-diagnostics" Error,
+        "{0} more diagnostics not shown ({1} errors, {2} warnings)",
+        help "fix the ones above and check again: a run of the same mistake often has one cause";
 
     // E03xx settings and units
     UNKNOWN_UNIT = "E0301" "unknown-unit" Error,

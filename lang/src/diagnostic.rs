@@ -1,7 +1,8 @@
 //! Diagnostics as plain data (Pomsky-style): no rendering here, see
 //! [`crate::render`]. Wording comes from the one table in [`crate::codes`].
 
-use crate::codes::ErrorCode;
+use crate::codes::{self, ErrorCode};
+use crate::line_index::LineIndex;
 use crate::span::Span;
 use serde::Serialize;
 
@@ -63,17 +64,39 @@ impl Diagnostic {
 }
 
 /// 1-based line and 1-based char column of byte offset `byte` in `source`
-/// (clamped to the text, and to the char boundary at or before it).
+/// (clamped to the text, and to the char boundary at or before it). For
+/// many offsets into one text, build a [`LineIndex`] once.
 pub fn line_col(source: &str, byte: usize) -> (usize, usize) {
-    let mut byte = byte.min(source.len());
-    while !source.is_char_boundary(byte) {
-        byte -= 1;
+    LineIndex::new(source).line_col(source, byte)
+}
+
+/// How many diagnostics are reported; the rest are counted in one summary.
+pub const MAX_REPORTED: usize = 100;
+
+/// The first [`MAX_REPORTED`] of `diagnostics` (in order), then one E0215
+/// that counts the rest, at the first one left out: ten thousand copies
+/// of one mistake help nobody and cost time to draw. The summary is a
+/// warning when everything it stands for is.
+pub fn cap(mut diagnostics: Vec<Diagnostic>) -> Vec<Diagnostic> {
+    if diagnostics.len() <= MAX_REPORTED {
+        return diagnostics;
     }
-    let before = &source[..byte];
-    let line = before.matches('\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let col = source[line_start..byte].chars().count() + 1;
-    (line, col)
+    let rest = diagnostics.split_off(MAX_REPORTED);
+    let errors = rest.iter().filter(|d| d.is_error()).count();
+    let mut summary = Diagnostic::new(
+        &codes::TOO_MANY_DIAGNOSTICS,
+        rest[0].span,
+        &[
+            &rest.len().to_string(),
+            &errors.to_string(),
+            &(rest.len() - errors).to_string(),
+        ],
+    );
+    if errors == 0 {
+        summary.severity = Severity::Warning;
+    }
+    diagnostics.push(summary);
+    diagnostics
 }
 
 /// The JSON form for `--json`: the diagnostic plus line:column of its span.
@@ -90,11 +113,12 @@ pub struct LocatedDiagnostic<'a> {
 
 /// `diagnostics` as a JSON array for editors and CI.
 pub fn to_json(diagnostics: &[Diagnostic], file: &str, source: &str) -> String {
+    let lines = LineIndex::new(source);
     let located: Vec<LocatedDiagnostic> = diagnostics
         .iter()
         .map(|d| {
-            let (line, column) = line_col(source, d.span.start);
-            let (end_line, end_column) = line_col(source, d.span.end);
+            let (line, column) = lines.line_col(source, d.span.start);
+            let (end_line, end_column) = lines.line_col(source, d.span.end);
             LocatedDiagnostic {
                 diagnostic: d,
                 file,
@@ -120,6 +144,27 @@ mod tests {
         assert_eq!(line_col(s, 5), (2, 2)); // after the two-byte µ
         assert_eq!(line_col(s, 4), (2, 1)); // inside µ: clamped back
         assert_eq!(line_col(s, 100), (2, 5));
+    }
+
+    #[test]
+    fn many_diagnostics_are_capped_with_a_count() {
+        let d = |i: usize, code: &ErrorCode| Diagnostic::new(code, Span::at(i), &["x", "y"]);
+        let many: Vec<_> = (0..250)
+            .map(|i| d(i, &codes::UNEXPECTED_CHARACTER))
+            .collect();
+        let capped = cap(many);
+        assert_eq!(capped.len(), MAX_REPORTED + 1);
+        let summary = capped.last().unwrap();
+        assert_eq!(summary.code, "E0215");
+        assert_eq!(summary.span, Span::at(100));
+        assert!(
+            summary.message.starts_with("150 more"),
+            "{}",
+            summary.message
+        );
+        assert!(summary.is_error());
+        let warnings: Vec<_> = (0..101).map(|i| d(i, &codes::DUPLICATE_SETTING)).collect();
+        assert!(!cap(warnings).last().unwrap().is_error());
     }
 
     #[test]

@@ -19,6 +19,7 @@ pub mod diagnostic;
 pub mod globals;
 pub mod highlight;
 pub mod lexer;
+pub mod line_index;
 pub mod parser;
 pub mod render;
 pub mod source_map;
@@ -30,6 +31,7 @@ pub mod units;
 
 pub use diagnostic::{Diagnostic, Label, Severity, line_col, to_json};
 pub use highlight::{TokenClass, highlight};
+pub use line_index::LineIndex;
 pub use parser::parse;
 pub use render::render;
 pub use source_map::SourceMap;

@@ -32,6 +32,7 @@ pub fn translate(source: &str) -> Result<Translation, Vec<Diagnostic>> {
     let globals = globals::analyse(&ast, source);
     diags.extend(globals.warnings.iter().cloned());
     diags.sort_by_key(|d| (d.span.start, d.span.end));
+    let diags = crate::diagnostic::cap(diags);
     if diags.iter().any(Diagnostic::is_error) {
         return Err(diags);
     }

@@ -113,33 +113,14 @@ impl<'s> Parser<'s> {
                     span: t.span.to(q.span),
                 }));
             }
-            TokKind::LParen => {
-                let piece = self.parens(t, after_operand || after_for, ctx);
-                code.push(piece);
-            }
-            TokKind::LBracket => {
-                let (body, close) = self.delimited(t, TokKind::RBracket, ctx);
-                let span = close.map_or(t.span.to(body.span), |c| t.span.to(c.span));
-                code.push(Piece::Brackets(Group {
-                    open: t,
-                    body,
-                    close,
-                    span,
-                }));
-            }
-            TokKind::LBrace | TokKind::MapStart => {
-                let body = self.items(Ctx { top: false, ..ctx });
-                let close = self.eat(TokKind::RBrace);
-                if close.is_none() {
-                    self.unclosed(t, "}");
+            TokKind::LParen | TokKind::LBracket | TokKind::LBrace | TokKind::MapStart => {
+                if self.enter(t) {
+                    let piece = self.group(t, after_operand || after_for, ctx);
+                    self.leave();
+                    code.push(piece);
+                } else {
+                    code.push(Piece::Tok(t));
                 }
-                let end = close.map_or(self.prev_end().max(t.span.end), |c| c.span.end);
-                code.push(Piece::Block(Group {
-                    open: t,
-                    body,
-                    close,
-                    span: Span::new(t.span.start, end),
-                }));
             }
             // closure parameters `|a, b|`: keep their commas away from point detection
             TokKind::Pipe if !after_operand => {
@@ -159,6 +140,37 @@ impl<'s> Parser<'s> {
                 }
             }
             _ => code.push(Piece::Tok(t)),
+        }
+    }
+
+    /// The group `open` starts: parens or a point, brackets, or a block.
+    fn group(&mut self, open: Tok, is_call: bool, ctx: Ctx) -> Piece {
+        match open.kind {
+            TokKind::LParen => self.parens(open, is_call, ctx),
+            TokKind::LBracket => {
+                let (body, close) = self.delimited(open, TokKind::RBracket, ctx);
+                let span = close.map_or(open.span.to(body.span), |c| open.span.to(c.span));
+                Piece::Brackets(Group {
+                    open,
+                    body,
+                    close,
+                    span,
+                })
+            }
+            _ => {
+                let body = self.items(Ctx { top: false, ..ctx });
+                let close = self.eat(TokKind::RBrace);
+                if close.is_none() {
+                    self.unclosed(open, "}");
+                }
+                let end = close.map_or(self.prev_end().max(open.span.end), |c| c.span.end);
+                Piece::Block(Group {
+                    open,
+                    body,
+                    close,
+                    span: Span::new(open.span.start, end),
+                })
+            }
         }
     }
 

@@ -23,6 +23,15 @@ use crate::span::Span;
 use crate::token::{Tok, TokKind};
 pub use ast::*;
 
+/// How deep brackets and blocks may nest (`(`, `[`, `{`, `#{`, points,
+/// `path` bodies, all counted together). The parser, the globals analysis
+/// and translation recurse once per level; this bound, checked before each
+/// descent, keeps them well inside a 2 MB thread stack in a debug build
+/// (Rust's default for spawned threads, where the REPL and embedders run).
+/// Rhai's own expression depth limit is of the same order, so a script this
+/// deep is far past anything a person writes.
+pub const MAX_NESTING: usize = 64;
+
 /// Parses a whole script. The diagnostics include the lexer's.
 pub fn parse(source: &str) -> (Ast, Vec<Diagnostic>) {
     let lexed = lex(source);
@@ -35,6 +44,7 @@ pub fn parse(source: &str) -> (Ast, Vec<Diagnostic>) {
         source,
         tokens,
         pos: 0,
+        depth: 0,
         diags: lexed.diagnostics,
     };
     let items = p.items(Ctx::TOP);
@@ -65,6 +75,8 @@ pub(crate) struct Parser<'s> {
     pub source: &'s str,
     pub tokens: Vec<Tok>,
     pub pos: usize,
+    /// Groups entered and not yet left (see [`MAX_NESTING`]).
+    pub depth: usize,
     pub diags: Vec<Diagnostic>,
 }
 
@@ -147,6 +159,45 @@ impl<'s> Parser<'s> {
 
     pub fn error(&mut self, d: Diagnostic) {
         self.diags.push(d);
+    }
+
+    /// Enters the group that `open` (just consumed) opens. Past
+    /// [`MAX_NESTING`] the group is diagnosed and skipped, without
+    /// recursion, to its matching closer; then `false`. A `true` must be
+    /// paired with [`Parser::leave`].
+    pub fn enter(&mut self, open: Tok) -> bool {
+        if self.depth < MAX_NESTING {
+            self.depth += 1;
+            return true;
+        }
+        let text = self.text(open);
+        self.error(Diagnostic::new(
+            &codes::TOO_DEEPLY_NESTED,
+            open.span,
+            &[text, &MAX_NESTING.to_string()],
+        ));
+        let mut depth = 1usize;
+        while let Some(t) = self.peek() {
+            self.pos += 1;
+            match t.kind {
+                TokKind::LParen | TokKind::LBracket | TokKind::LBrace | TokKind::MapStart => {
+                    depth += 1
+                }
+                TokKind::RParen | TokKind::RBracket | TokKind::RBrace => {
+                    depth -= 1;
+                    if depth == 0 {
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        false
+    }
+
+    /// Leaves a group [`Parser::enter`] entered.
+    pub fn leave(&mut self) {
+        self.depth -= 1;
     }
 
     /// Skips to the end of the current statement: past a depth-0 `;`, or up

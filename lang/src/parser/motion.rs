@@ -260,10 +260,19 @@ impl<'s> Parser<'s> {
         self.bump(); // path
         let name = self.name();
         let open = self.bump(); // {
+        if !self.enter(open) {
+            return Ok(MotionKind::Path(PathDecl {
+                name,
+                body: Vec::new(),
+                open,
+                close: None,
+            }));
+        }
         let body = self.block_items(Ctx {
             in_path: true,
             ..ctx
         });
+        self.leave();
         let close = self.eat(TokKind::RBrace);
         if close.is_none() {
             self.error(Diagnostic::new(
