@@ -16,8 +16,10 @@
 
 pub mod codes;
 pub mod diagnostic;
+mod generated;
 pub mod globals;
 pub mod highlight;
+mod hoist;
 pub mod lexer;
 pub mod line_index;
 pub mod parser;

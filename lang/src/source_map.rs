@@ -6,6 +6,7 @@
 //! from byte ranges of the generated text to user spans (so a Rhai error's
 //! line:column can be turned back into a user span).
 
+use crate::line_index::LineIndex;
 use crate::span::Span;
 use serde::Serialize;
 
@@ -24,8 +25,9 @@ pub struct SourceMap {
     pub spans: Vec<Span>,
     /// Sorted by `generated.start`, non-overlapping.
     pub entries: Vec<MapEntry>,
-    /// Byte offsets of line starts in the generated code.
-    line_starts: Vec<usize>,
+    /// Line starts of the generated code.
+    #[serde(skip)]
+    lines: LineIndex,
     #[serde(skip)]
     generated: String,
 }
@@ -48,24 +50,38 @@ impl SourceMap {
         self.entries.push(MapEntry { generated, user });
     }
 
-    pub(crate) fn finish(&mut self, generated: &str) {
-        self.generated = generated.to_string();
-        self.line_starts = std::iter::once(0)
-            .chain(generated.match_indices('\n').map(|(i, _)| i + 1))
+    /// Makes room for `len` bytes of generated text before everything mapped
+    /// so far, mapped by `entries` (generated span, user span).
+    pub(crate) fn prepend(&mut self, len: usize, entries: &[(Span, Span)]) {
+        let shifted = self.entries.iter().map(|e| MapEntry {
+            generated: Span::new(e.generated.start + len, e.generated.end + len),
+            user: e.user,
+        });
+        self.entries = entries
+            .iter()
+            .map(|&(generated, user)| MapEntry { generated, user })
+            .chain(shifted)
             .collect();
     }
 
+    pub(crate) fn finish(&mut self, generated: &str) {
+        self.generated = generated.to_string();
+        self.lines = LineIndex::new(generated);
+    }
+
     /// The byte offset in the generated code of a Rhai position (1-based
-    /// line, 1-based char column), clamped to its line.
+    /// line, 1-based char column), clamped to its line. Positions are
+    /// unique: [`crate::generated`] keeps lines and columns inside Rhai's u16.
     pub fn generated_offset(&self, line: usize, column: usize) -> Option<usize> {
-        let start = *self.line_starts.get(line.checked_sub(1)?)?;
-        let end = self
-            .line_starts
-            .get(line)
-            .map_or(self.generated.len(), |&next| next - 1);
-        let text = &self.generated[start..end];
+        let line = line.checked_sub(1).filter(|&l| l < self.lines.lines())?;
+        let range = self.lines.line_range(&self.generated, line);
+        let text = &self.generated[range.clone()];
         let col = column.saturating_sub(1);
-        Some(text.char_indices().nth(col).map_or(end, |(i, _)| start + i))
+        Some(
+            text.char_indices()
+                .nth(col)
+                .map_or(range.end, |(i, _)| range.start + i),
+        )
     }
 
     /// The user span for a Rhai error position (1-based line, 1-based char
@@ -78,11 +94,7 @@ impl SourceMap {
         if i > 0 && off < self.entries[i - 1].generated.end {
             return Some(self.entries[i - 1].user);
         }
-        let line_end = self
-            .line_starts
-            .get(line)
-            .copied()
-            .unwrap_or(self.generated.len());
+        let line_end = self.lines.line_range(&self.generated, line - 1).end;
         if let Some(next) = self.entries.get(i).filter(|e| e.generated.start < line_end) {
             return Some(next.user);
         }

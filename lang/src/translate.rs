@@ -6,7 +6,9 @@
 //! `robot puma560 {`) leave only their newlines behind.
 
 use crate::diagnostic::Diagnostic;
+use crate::generated::Generated;
 use crate::globals::{self, Globals};
+use crate::hoist::Hoists;
 use crate::lexer::lex;
 use crate::parser::{
     ArcShape, Ast, Code, Item, Motion, MotionKind, Piece, Profile, ProfileArg, SettingValue,
@@ -52,17 +54,22 @@ pub fn emit(source: &str, ast: &Ast, globals: &Globals) -> (String, SourceMap) {
         src: source,
         all,
         next_tok: 0,
-        out: String::with_capacity(source.len() * 2),
+        out: Generated::for_source(source),
         cursor: 0,
         map: SourceMap::default(),
         globals,
         last_code: None,
+        repeated: 0,
+        hoisted: Hoists::default(),
     };
     e.items(&ast.items);
     e.gap(source.len());
     let mut map = e.map;
-    map.finish(&e.out);
-    (e.out, map)
+    let (prelude, entries) = e.hoisted.prelude();
+    map.prepend(prelude.len(), &entries);
+    let rhai = prelude + &e.out.text;
+    map.finish(&rhai);
+    (rhai, map)
 }
 
 struct Emitter<'s, 'g> {
@@ -70,13 +77,17 @@ struct Emitter<'s, 'g> {
     /// Every token of the source, comments included, for copying gaps.
     all: Vec<Tok>,
     next_tok: usize,
-    out: String,
+    out: Generated,
     /// Bytes of the source before this have been emitted or dropped.
     cursor: usize,
     map: SourceMap,
     globals: &'g Globals,
     /// The last char of emitted code (not of copied trivia).
     last_code: Option<char>,
+    /// How many blocks or closures around the current piece: their code
+    /// may run many times, so their quantities are hoisted.
+    repeated: usize,
+    hoisted: Hoists,
 }
 
 impl Emitter<'_, '_> {
@@ -101,17 +112,15 @@ impl Emitter<'_, '_> {
                 Some(t) => (at, Some(t)), // a token already partly emitted
                 None => (to, None),
             };
-            self.out.push_str(&self.src[at..ws_end]);
+            self.out.trivia(&self.src[at..ws_end]);
             at = ws_end;
             if let Some(t) = tok {
                 let end = t.span.end.min(to);
                 let text = &self.src[at.max(t.span.start)..end];
                 if t.is_trivia() {
-                    self.out.push_str(text);
+                    self.out.trivia(text);
                 } else {
-                    for _ in text.matches('\n') {
-                        self.out.push('\n');
-                    }
+                    self.out.dropped(text);
                 }
                 at = end;
                 if t.span.end <= to {
@@ -124,9 +133,8 @@ impl Emitter<'_, '_> {
 
     /// Generated text standing for user span `user`.
     fn put(&mut self, text: &str, user: Span) {
-        let start = self.out.len();
-        self.out.push_str(text);
-        self.map.add_entry(Span::new(start, self.out.len()), user);
+        let generated = self.out.code(text);
+        self.map.add_entry(generated, user);
         if let Some(c) = text.trim_end().chars().last() {
             self.last_code = Some(c);
         }
@@ -138,9 +146,7 @@ impl Emitter<'_, '_> {
         if to <= self.cursor {
             return;
         }
-        for _ in self.src[self.cursor..to].matches('\n') {
-            self.out.push('\n');
-        }
+        self.out.dropped(&self.src[self.cursor..to]);
         self.cursor = to;
     }
 
@@ -178,9 +184,15 @@ impl Emitter<'_, '_> {
     }
 
     fn code(&mut self, c: &Code) {
+        let before = self.repeated;
         for p in &c.pieces {
+            // the body of a closure `|s| …` runs at every call
+            if matches!(p, Piece::Tok(t) if t.kind == TokKind::Pipe) {
+                self.repeated = before + 1;
+            }
             self.piece(p);
         }
+        self.repeated = before;
     }
 
     fn piece(&mut self, p: &Piece) {
@@ -195,7 +207,11 @@ impl Emitter<'_, '_> {
                 };
                 let minus = if q.minus.is_some() { "-" } else { "" };
                 let unit = q.unit.text(self.src);
-                let text = format!("__q({minus}{number}, {})", rhai_string(unit));
+                let call = format!("__q({minus}{number}, {})", rhai_string(unit));
+                let text = match self.repeated {
+                    0 => call,
+                    _ => self.hoisted.reference(call, q.span),
+                };
                 self.replace(q.span, &text);
             }
             Piece::Point(pt) => {
@@ -220,7 +236,9 @@ impl Emitter<'_, '_> {
             }
             Piece::Block(g) => {
                 self.tok(g.open);
+                self.repeated += 1;
                 self.items(&g.body);
+                self.repeated -= 1;
                 if let Some(t) = g.close {
                     self.tok(t);
                 }

@@ -122,3 +122,46 @@ fn empty_file_is_valid() {
     assert_eq!(t.rhai, "");
     assert!(t.map.spans.is_empty());
 }
+
+/// A Rhai syntax error in `source` mapped back: (line, column) in the user's text.
+fn rhai_error_at(source: &str) -> (usize, usize) {
+    let t = pmo_lang::translate(source).unwrap();
+    let err = rhai::Engine::new_raw().compile(&t.rhai).unwrap_err();
+    let (line, col) = (err.1.line().unwrap(), err.1.position().unwrap());
+    assert!(
+        line < 65535 && col < 65535,
+        "Rhai position {line}:{col} saturated"
+    );
+    let span = t.map.user_span(line, col).unwrap();
+    pmo_lang::line_col(source, span.start)
+}
+
+#[test]
+fn rhai_positions_stay_unique_past_u16_columns() {
+    let pad = " ".repeat(70_000);
+    let source = format!("let a = 1;{pad}let b = 2;{pad}let x = a + ;\n");
+    let semi = source.rfind(';').unwrap();
+    assert_eq!(rhai_error_at(&source), pmo_lang::line_col(&source, semi));
+}
+
+#[test]
+fn rhai_positions_stay_unique_past_u16_lines() {
+    for lines in [65_534, 70_000, 140_000] {
+        let source = "let a = 1; // one\n".repeat(lines) + "let x = a + ;\n";
+        assert_eq!(rhai_error_at(&source).0, lines + 1, "{lines} lines");
+    }
+}
+
+#[test]
+fn quantities_in_loops_are_hoisted_once() {
+    let source = "for i in 0..3 { wait 300 mm; wait 300 mm; }\nwait 300 mm;";
+    let t = pmo_lang::translate(source).unwrap();
+    assert_eq!(
+        t.rhai.matches("= __q(300.0, \"mm\");").count(),
+        1,
+        "{}",
+        t.rhai
+    );
+    assert_eq!(t.rhai.matches("global::__q_").count(), 2, "{}", t.rhai);
+    assert_eq!(t.rhai.lines().count(), 2);
+}
