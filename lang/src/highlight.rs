@@ -2,6 +2,7 @@
 //! telling motion keywords from plain names by their place and shape.
 
 use crate::lexer::lex;
+use crate::parser::STATEMENT_WORDS;
 use crate::span::Span;
 use crate::token::TokKind;
 use serde::Serialize;
@@ -25,9 +26,6 @@ pub enum TokenClass {
 /// Words that are motion keywords where a statement starts or inside a
 /// motion statement (`to`, `radius`, profiles, settings' words are
 /// highlighted as motion keywords only in that position).
-const STATEMENT_WORDS: &[&str] = &[
-    "robot", "card", "path", "from", "line", "arc", "move", "goto", "wait", "home",
-];
 const MOTION_WORDS: &[&str] = &[
     "to",
     "radius",

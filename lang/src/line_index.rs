@@ -2,6 +2,9 @@
 //! binary search each instead of a scan from the start (a file with 10⁵
 //! diagnostics must not take 10⁵ scans).
 
+/// The UTF-8 byte-order mark some editors put at the start of a file.
+pub const BOM: char = '\u{feff}';
+
 /// The byte offset of every line start of a text.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct LineIndex {
@@ -27,9 +30,13 @@ impl LineIndex {
         self.starts.partition_point(|&s| s <= at) - 1
     }
 
-    /// Byte range of 0-based `line` in `text`, without its `\n`.
+    /// Byte range of 0-based `line` in `text`, without its `\n` (and
+    /// without a byte-order mark that starts the text: editors hide it).
     pub fn line_range(&self, text: &str, line: usize) -> std::ops::Range<usize> {
-        let start = self.starts[line];
+        let start = match line {
+            0 if text.starts_with(BOM) => BOM.len_utf8(),
+            _ => self.starts[line],
+        };
         let end = self
             .starts
             .get(line + 1)
@@ -45,7 +52,8 @@ impl LineIndex {
             byte -= 1;
         }
         let line = self.line_of(byte);
-        let col = text[self.starts[line]..byte].chars().count() + 1;
+        let start = self.line_range(text, line).start.min(byte);
+        let col = text[start..byte].chars().count() + 1;
         (line + 1, col)
     }
 }
@@ -66,5 +74,15 @@ mod tests {
         assert_eq!(l.line_col(s, 100), (3, 1));
         assert_eq!(l.line_range(s, 1), 3..8);
         assert_eq!(l.line_range(s, 2), 9..9);
+    }
+
+    #[test]
+    fn a_byte_order_mark_takes_no_column() {
+        let s = "\u{feff}ab\nc";
+        let l = LineIndex::new(s);
+        assert_eq!(l.line_col(s, 0), (1, 1));
+        assert_eq!(l.line_col(s, 3), (1, 1));
+        assert_eq!(l.line_col(s, 4), (1, 2));
+        assert_eq!(l.line_col(s, 6), (2, 1));
     }
 }

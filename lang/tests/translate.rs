@@ -165,3 +165,14 @@ fn quantities_in_loops_are_hoisted_once() {
     assert_eq!(t.rhai.matches("global::__q_").count(), 2, "{}", t.rhai);
     assert_eq!(t.rhai.lines().count(), 2);
 }
+
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    let t = pmo_lang::translate("\u{feff}wait 1 s;").unwrap();
+    assert!(!t.rhai.contains('\u{feff}'));
+    rhai::Engine::new_raw().compile(&t.rhai).unwrap();
+    let source = "\u{feff}wait 1 sx;";
+    let d = pmo_lang::translate(source).unwrap_err();
+    assert_eq!(d[0].span.text(source), "sx");
+    assert_eq!(pmo_lang::line_col(source, d[0].span.start), (1, 8));
+}

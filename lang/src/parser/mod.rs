@@ -22,6 +22,7 @@ use crate::lexer::lex;
 use crate::span::Span;
 use crate::token::{Tok, TokKind};
 pub use ast::*;
+pub use motion::STATEMENT_WORDS;
 
 /// How deep brackets and blocks may nest (`(`, `[`, `{`, `#{`, points,
 /// `path` bodies, all counted together). The parser, the globals analysis
@@ -263,13 +264,25 @@ impl<'s> Parser<'s> {
     }
 
     /// A diagnostic at the current position for a statement missing its `;`.
-    /// Returns the `;` if there is one; `}` and the end are fine too.
+    /// Returns the `;` if there is one; a `}` that closes the block ends
+    /// the statement too (as in Rhai). The end of the file does not: a
+    /// statement cut short there (a truncated file, a REPL entry typed
+    /// half) is reported at its end.
     pub fn end_of_statement(&mut self, what: &str) -> Result<Option<Tok>, ()> {
         if let Some(semi) = self.eat(TokKind::Semi) {
             return Ok(Some(semi));
         }
-        if self.peek().is_none() || self.at(TokKind::RBrace) {
+        if self.at(TokKind::RBrace) {
             return Ok(None);
+        }
+        if self.peek().is_none() {
+            let end = Span::at(self.prev_end());
+            self.error(Diagnostic::new(
+                &codes::MISSING_SEMICOLON,
+                end,
+                &[what, "the end of the file"],
+            ));
+            return Err(());
         }
         let found = self.found();
         self.error(Diagnostic::new(

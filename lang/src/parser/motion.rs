@@ -10,6 +10,11 @@ use crate::span::Span;
 use crate::suggest;
 use crate::token::{Tok, TokKind};
 
+/// The words that start a motion statement.
+pub const STATEMENT_WORDS: &[&str] = &[
+    "robot", "card", "path", "from", "line", "arc", "move", "goto", "wait", "home",
+];
+
 /// The velocity profiles a `move` takes.
 pub const PROFILES: &[&str] = &["cruise", "time_optimal", "constant_energy", "speed"];
 
@@ -308,6 +313,8 @@ impl<'s> Parser<'s> {
                 );
                 return Err(());
             }
+            // `line to P line to Q;`: no profile ends P, so a missing `;` shows here
+            self.no_adjacent_operands(&to, kw)?;
             return Ok(MotionKind::Line { to, profile: None });
         }
         let profile = self.profile_after(ctx, kw, &to)?;
@@ -451,6 +458,18 @@ impl<'s> Parser<'s> {
                 && prev_operand
             {
                 let word = self.text(*t).to_string();
+                if STATEMENT_WORDS.contains(&word.as_str()) {
+                    // `line to P cruise` forgotten, then the next statement
+                    self.error(
+                        Diagnostic::new(
+                            &codes::MISSING_SEMICOLON,
+                            t.span,
+                            &[what, &format!("`{word}`")],
+                        )
+                        .with_label(kw.span, "this statement"),
+                    );
+                    return Err(());
+                }
                 let help = suggest::help_for(&word, PROFILES, "the profiles are");
                 self.error(
                     Diagnostic::new(&codes::UNKNOWN_PROFILE, t.span, &[&word, &help])
