@@ -30,6 +30,7 @@ pub mod suggest;
 pub mod token;
 pub mod translate;
 pub mod units;
+pub mod user_words;
 
 pub use diagnostic::{Diagnostic, Label, Severity, line_col, to_json};
 pub use highlight::{TokenClass, highlight};

@@ -2,9 +2,12 @@
 //! [`ScriptError`] points at its statement through the span id; Rhai's own
 //! errors (parse errors, undefined names, sandbox limits) carry a position in
 //! the generated code, which the [`SourceMap`] turns back into a user span.
-//! Every code and its wording come from [`pmo_lang::codes`].
+//! Every code and its wording come from [`pmo_lang::codes`]. Rhai's words
+//! about generated code pass through [`user_words`], so no message names a
+//! generated `__` function.
 
 use pmo_lang::codes::{self, ErrorCode};
+use pmo_lang::user_words::user_words;
 use pmo_lang::{Diagnostic, SourceMap, Span};
 use rhai::{EvalAltResult, ParseError, ParseErrorType, Position};
 
@@ -15,23 +18,24 @@ fn user_span(pos: Position, map: &SourceMap) -> Option<Span> {
     map.user_span(pos.line()?, pos.position().unwrap_or(1))
 }
 
+/// A diagnostic whose arguments may quote Rhai (and so generated names).
 fn diag(code: &ErrorCode, span: Span, args: &[&str]) -> Diagnostic {
-    Diagnostic::new(code, span, args)
+    let args: Vec<String> = args.iter().map(|a| user_words(a)).collect();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    Diagnostic::new(code, span, &args)
 }
 
 /// A pmo function's error: at its span id, else at `fallback`.
 pub fn from_script_error(e: &ScriptError, map: &SourceMap, fallback: Span) -> Diagnostic {
     let span = e.span_id.and_then(|id| map.span(id)).unwrap_or(fallback);
-    let mut d = Diagnostic {
+    Diagnostic {
         code: e.code.code,
         severity: e.code.severity,
-        message: e.message(),
+        message: user_words(&e.message()),
         span,
         labels: Vec::new(),
-        help: None,
-    };
-    d.help = e.help_text();
-    d
+        help: e.help_text().map(|h| user_words(&h)),
+    }
 }
 
 /// Any error of running the generated code.

@@ -20,6 +20,49 @@ fn golden(source: &str, diags: &[pmo_lang::Diagnostic]) -> String {
     out
 }
 
+/// A `__name` in `text` that the user did not write in `source` (lang
+/// rejects user names starting with `__`, quoting them, E0401).
+fn generated_name(text: &str, source: &str) -> Option<String> {
+    text.match_indices("__").find_map(|(i, _)| {
+        let name: String = text[i..]
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect();
+        (!source.contains(&name)).then_some(name)
+    })
+}
+
+/// Scripts whose errors come from Rhai looking at generated code: their
+/// messages speak of statements, never of `__` functions.
+#[test]
+fn rhai_errors_about_generated_code_name_no_generated_function() {
+    let scripts = [
+        "wait 1 s if;",
+        "goto (1 mm, 2 mm) else;",
+        "path p { from (1 mm, 2 mm) fn; }",
+        "line to (1 mm, 2 mm) speed |s| 1 mm/s fn;",
+        "robot puma560 { joint 2 { vmax 1 rad/s else; } }",
+        "card pcl832 { axis 1 { gear 2 else; } }",
+        "for i in 0..2 { wait 1 s let; }",
+        "let f = |x| x; wait f(1) else;",
+    ];
+    let mut failures = Vec::new();
+    for source in scripts {
+        let Err(diags) = compile(source, &CompileOptions::default()) else {
+            failures.push(format!("{source}: compiled"));
+            continue;
+        };
+        for d in &diags {
+            for text in std::iter::once(&d.message).chain(&d.help) {
+                if let Some(name) = generated_name(text, source) {
+                    failures.push(format!("{source}: {} names `{name}`: {text}", d.code));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
 #[test]
 fn broken_scripts_give_pinned_diagnostics() {
     let bless = std::env::var_os("BLESS").is_some();
@@ -61,6 +104,16 @@ fn broken_scripts_give_pinned_diagnostics() {
         let (line, col) = line_col(&source, diags[0].span.start);
         if !rendered.contains(&format!("{name}.pmo:{line}:{col}")) {
             failures.push(format!("{name}: rendering lacks {line}:{col}:\n{rendered}"));
+        }
+        for text in diags
+            .iter()
+            .flat_map(|d| std::iter::once(&d.message).chain(&d.help))
+        {
+            if let Some(name) = generated_name(text, &source) {
+                failures.push(format!(
+                    "{name}: a message names generated `{name}`: {text}"
+                ));
+            }
         }
         let got = golden(&source, &diags);
         let expected_path = file.with_extension("expected");
