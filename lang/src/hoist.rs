@@ -3,8 +3,9 @@
 //! `__q(300.0, "mm")` parses its unit at every evaluation; in a loop body,
 //! a function or a closure (a speed law runs at every path sample) that is
 //! most of the cost of plain Rhai. Such a quantity becomes a constant
-//! defined once at the start of the generated code and read as
-//! `global::NAME` (which functions and closures can see). The name is a hash
+//! defined once at the start of the generated code, read by name (as
+//! `global::NAME` in function bodies, which see no outer variable; Rhai
+//! resolves `global::` only there). The name is a hash
 //! of the constant's text, so it means the same value in every translation:
 //! a REPL session translates each entry on its own, and a function defined
 //! in one entry still reads the right constant after a later one.
@@ -39,20 +40,25 @@ pub(crate) struct Hoists {
 }
 
 impl Hoists {
-    /// What to write for the quantity `call` found at `user`: its constant,
+    /// What to write for the quantity `call` found at `user`: its constant
+    /// (`global::NAME` in a function body, which sees no outer variable),
     /// or the call itself once [`MAX_HOISTED`] constants exist.
-    pub fn reference(&mut self, call: String, user: Span) -> String {
-        if let Some(&i) = self.by_call.get(&call) {
-            return format!("global::{}", self.list[i].name);
+    pub fn reference(&mut self, call: String, user: Span, in_fn: bool) -> String {
+        let i = match self.by_call.get(&call) {
+            Some(&i) => i,
+            None if self.list.len() == MAX_HOISTED || call.len() > MAX_CALL => return call,
+            None => {
+                let name = format!("__q_{:016x}", fnv1a(&call));
+                self.by_call.insert(call.clone(), self.list.len());
+                self.list.push(Hoisted { name, call, user });
+                self.list.len() - 1
+            }
+        };
+        let name = &self.list[i].name;
+        match in_fn {
+            true => format!("global::{name}"),
+            false => name.clone(),
         }
-        if self.list.len() == MAX_HOISTED || call.len() > MAX_CALL {
-            return call;
-        }
-        let name = format!("__q_{:016x}", fnv1a(&call));
-        let text = format!("global::{name}");
-        self.by_call.insert(call.clone(), self.list.len());
-        self.list.push(Hoisted { name, call, user });
-        text
     }
 
     /// The definitions, each followed by a space, to go before the
@@ -84,17 +90,17 @@ mod tests {
     #[test]
     fn one_constant_per_distinct_quantity_up_to_the_limit() {
         let mut h = Hoists::default();
-        let a = h.reference("__q(3.0, \"mm\")".into(), Span::new(0, 4));
-        let b = h.reference("__q(3.0, \"mm\")".into(), Span::new(9, 13));
-        assert_eq!(a, b);
-        assert!(a.starts_with("global::__q_"));
+        let a = h.reference("__q(3.0, \"mm\")".into(), Span::new(0, 4), true);
+        let b = h.reference("__q(3.0, \"mm\")".into(), Span::new(9, 13), false);
+        assert_eq!(a, format!("global::{b}"));
+        assert!(b.starts_with("__q_"));
         for i in 0..MAX_HOISTED * 2 {
-            h.reference(format!("__q({i}.0, \"s\")"), Span::at(i));
+            h.reference(format!("__q({i}.0, \"s\")"), Span::at(i), false);
         }
         assert_eq!(h.list.len(), MAX_HOISTED);
         let (text, entries) = h.prelude();
         assert_eq!(entries.len(), MAX_HOISTED);
-        assert!(text.starts_with(&format!("const {} = __q(3.0, \"mm\");", &a[8..])));
+        assert!(text.starts_with(&format!("const {b} = __q(3.0, \"mm\");")));
         assert!(text.ends_with(' '));
     }
 }

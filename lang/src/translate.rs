@@ -61,6 +61,7 @@ pub fn emit(source: &str, ast: &Ast, globals: &Globals) -> (String, SourceMap) {
         last_code: None,
         repeated: 0,
         hoisted: Hoists::default(),
+        in_fn: 0,
     };
     e.items(&ast.items);
     e.gap(source.len());
@@ -88,6 +89,9 @@ struct Emitter<'s, 'g> {
     /// may run many times, so their quantities are hoisted.
     repeated: usize,
     hoisted: Hoists,
+    /// How many function bodies around the current piece (they read
+    /// top-level constants as `global::NAME`).
+    in_fn: usize,
 }
 
 impl Emitter<'_, '_> {
@@ -185,12 +189,15 @@ impl Emitter<'_, '_> {
 
     fn code(&mut self, c: &Code) {
         let before = self.repeated;
-        for p in &c.pieces {
+        for (i, p) in c.pieces.iter().enumerate() {
             // the body of a closure `|s| …` runs at every call
             if matches!(p, Piece::Tok(t) if t.kind == TokKind::Pipe) {
                 self.repeated = before + 1;
             }
+            let fn_body = matches!(p, Piece::Block(_)) && is_fn_head(&c.pieces[..i], self.src);
+            self.in_fn += usize::from(fn_body);
             self.piece(p);
+            self.in_fn -= usize::from(fn_body);
         }
         self.repeated = before;
     }
@@ -210,7 +217,7 @@ impl Emitter<'_, '_> {
                 let call = format!("__q({minus}{number}, {})", rhai_string(unit));
                 let text = match self.repeated {
                     0 => call,
-                    _ => self.hoisted.reference(call, q.span),
+                    _ => self.hoisted.reference(call, q.span, self.in_fn > 0),
                 };
                 self.replace(q.span, &text);
             }
@@ -428,6 +435,13 @@ impl Emitter<'_, '_> {
         }
         self.skip(span.end);
     }
+}
+
+/// Do `pieces` end with `fn NAME(params)`, so that a block after them is a
+/// function body?
+fn is_fn_head(pieces: &[Piece], src: &str) -> bool {
+    matches!(pieces, [.., Piece::Tok(kw), Piece::Tok(_), Piece::Parens(_)]
+        if kw.kind == TokKind::Keyword && kw.text(src) == "fn")
 }
 
 /// A Rhai string literal for `text`.

@@ -162,8 +162,11 @@ fn quantities_in_loops_are_hoisted_once() {
         "{}",
         t.rhai
     );
-    assert_eq!(t.rhai.matches("global::__q_").count(), 2, "{}", t.rhai);
+    assert_eq!(t.rhai.matches(", __q_").count(), 2, "{}", t.rhai);
     assert_eq!(t.rhai.lines().count(), 2);
+    // function bodies see top-level constants only through `global::`
+    let t = pmo_lang::translate("fn f() { 300 mm }").unwrap();
+    assert!(t.rhai.contains("{ global::__q_"), "{}", t.rhai);
 }
 
 #[test]

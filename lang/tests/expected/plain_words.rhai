@@ -7,7 +7,7 @@ let move = 0;
 move += path.len();
 let total = __q(0.0, "mm");
 for (x, i) in path {
-    total += x * global::__q_b1881dbe568fcd94;
+    total += x * __q_b1881dbe568fcd94;
 }
 let f = |a, b| a + b;
 let r = __q(250.0, "mm");

@@ -7,5 +7,5 @@ __move(3, weld, "time_optimal", (), false);                     // fastest under
 __move(4, weld, "constant_energy", __q(2.0, "J"), false);              // kinetic energy ½ q̇ᵀM(q)q̇ held at 2 J
 __move(5, weld, "constant_energy",  "max", false);              // the largest constant energy the limits allow
 __move(6, weld, "speed", __q(40.0, "mm/s"), false);                    // constant path speed
-__move(7, weld, "speed", |s| global::__q_89d33d36d86c4ceb + global::__q_a7f800eeb932c915 * sin(s / global::__q_41ed9437233ef561), false);   // any λ̇ = f(λ), a Rhai closure
+__move(7, weld, "speed", |s| __q_89d33d36d86c4ceb + __q_a7f800eeb932c915 * sin(s / __q_41ed9437233ef561), false);   // any λ̇ = f(λ), a Rhai closure
 __wait(8, __q(500.0, "ms"));
