@@ -254,11 +254,7 @@ fn fold_unit(source: &str, raws: &[Raw], n: usize, diags: &mut Vec<Diagnostic>) 
     let known = units::is_unit_name(name);
     if !known {
         let name_span = Span::new(first.span.start, first.span.start + name.len());
-        let help = match units::suggest(name) {
-            Some(s) => format!("did you mean `{s}`?"),
-            None => "known units include mm, m, deg, rad, s, ms, mm/s, rad/s, rad/s^2, kg, J, Nm"
-                .to_string(),
-        };
+        let help = units::unknown_unit_help(name, None);
         diags.push(Diagnostic::new(
             &codes::UNKNOWN_UNIT,
             name_span,

@@ -17,7 +17,7 @@ mod parse;
 mod quantity;
 
 pub use dim::Dim;
-pub use parse::{UNIT_NAMES, parse_unit, simple_unit, suggest_unit};
+pub use parse::{UNIT_NAMES, parse_unit, simple_unit, suggest_unit, suggest_units};
 pub use quantity::Quantity;
 
 /// Why a unit could not be read or a quantity could not be used.

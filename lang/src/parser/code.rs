@@ -7,6 +7,7 @@ use crate::codes;
 use crate::diagnostic::Diagnostic;
 use crate::span::Span;
 use crate::token::{Tok, TokKind};
+use pmo_stdlib::units::Dim;
 
 /// Does this piece end an operand (so a following `-` is binary and a
 /// following `(` is a call)?
@@ -250,6 +251,9 @@ impl<'s> Parser<'s> {
         // a trailing comma `(a, b,)` adds no coordinate
         if coords.len() > 1 && coords.last().is_some_and(Code::is_empty) {
             coords.pop();
+        }
+        for c in &coords {
+            self.expect_dimension(c, Dim::LENGTH);
         }
         if !(2..=3).contains(&coords.len()) {
             self.error(Diagnostic::new(

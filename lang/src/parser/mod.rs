@@ -21,8 +21,10 @@ use crate::diagnostic::Diagnostic;
 use crate::lexer::lex;
 use crate::span::Span;
 use crate::token::{Tok, TokKind};
+use crate::units;
 pub use ast::*;
 pub use motion::STATEMENT_WORDS;
+use pmo_stdlib::units::Dim;
 
 /// How deep brackets and blocks may nest (`(`, `[`, `{`, `#{`, points,
 /// `path` bodies, all counted together). The parser, the globals analysis
@@ -46,6 +48,7 @@ pub fn parse(source: &str) -> (Ast, Vec<Diagnostic>) {
         tokens,
         pos: 0,
         depth: 0,
+        lexer_diags: lexed.diagnostics.len(),
         diags: lexed.diagnostics,
     };
     let items = p.items(Ctx::TOP);
@@ -78,6 +81,8 @@ pub(crate) struct Parser<'s> {
     pub pos: usize,
     /// Groups entered and not yet left (see [`MAX_NESTING`]).
     pub depth: usize,
+    /// `diags[..lexer_diags]` are the lexer's, in source order.
+    pub lexer_diags: usize,
     pub diags: Vec<Diagnostic>,
 }
 
@@ -160,6 +165,34 @@ impl<'s> Parser<'s> {
 
     pub fn error(&mut self, d: Diagnostic) {
         self.diags.push(d);
+    }
+
+    /// `code` is a value of dimension `dim` (a point's coordinate is a
+    /// length, `wait`'s argument a time): the unknown units of its terms
+    /// (quantities not multiplied or divided) get suggestions of that
+    /// dimension, when there are any.
+    pub fn expect_dimension(&mut self, code: &Code, dim: Dim) {
+        let pieces = &code.pieces;
+        for (i, piece) in pieces.iter().enumerate() {
+            let Piece::Quantity(q) = piece else { continue };
+            let scaled = |p: Option<&Piece>| matches!(p, Some(Piece::Tok(t)) if matches!(t.kind, TokKind::Star | TokKind::Slash));
+            if scaled(i.checked_sub(1).and_then(|j| pieces.get(j))) || scaled(pieces.get(i + 1)) {
+                continue;
+            }
+            let lexer = &self.diags[..self.lexer_diags];
+            let at = lexer.partition_point(|d| d.span.start < q.unit.start);
+            let Some(d) = self.diags[at..self.lexer_diags]
+                .iter_mut()
+                .take_while(|d| d.span.start == q.unit.start)
+                .find(|d| d.code == codes::UNKNOWN_UNIT.code)
+            else {
+                continue;
+            };
+            let name = d.span.text(self.source);
+            if !units::suggest_units(name, Some(dim)).is_empty() {
+                d.help = Some(units::unknown_unit_help(name, Some(dim)));
+            }
+        }
     }
 
     /// Enters the group that `open` (just consumed) opens. Past

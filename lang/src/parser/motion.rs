@@ -9,6 +9,7 @@ use crate::diagnostic::Diagnostic;
 use crate::span::Span;
 use crate::suggest;
 use crate::token::{Tok, TokKind};
+use pmo_stdlib::units::Dim;
 
 /// The words that start a motion statement.
 pub const STATEMENT_WORDS: &[&str] = &[
@@ -164,10 +165,14 @@ impl<'s> Parser<'s> {
             }
             Shape::Wait => {
                 let kw = self.bump();
-                self.required(ctx, kw, "a duration", "for example `wait 500 ms;`", &|_| {
-                    false
-                })
-                .map(MotionKind::Wait)
+                let duration =
+                    self.required(ctx, kw, "a duration", "for example `wait 500 ms;`", &|_| {
+                        false
+                    });
+                if let Ok(d) = &duration {
+                    self.expect_dimension(d, Dim::TIME);
+                }
+                duration.map(MotionKind::Wait)
             }
             Shape::Home => {
                 self.bump();
@@ -369,6 +374,9 @@ impl<'s> Parser<'s> {
                 }
                 self.error(d);
                 return Err(());
+            }
+            if is_radius {
+                self.expect_dimension(&value, Dim::LENGTH);
             }
             let dir = self.direction()?;
             if is_radius {

@@ -5,9 +5,11 @@ use super::settings::{BLOCKS, BlockSpec, SettingSpec, ValueShape};
 use super::{Ctx, Name, Parser, Setting, SettingValue, SettingsBlock};
 use crate::codes;
 use crate::diagnostic::Diagnostic;
+use crate::lexer::lex;
 use crate::span::Span;
 use crate::suggest;
 use crate::token::{Tok, TokKind};
+use crate::units;
 use std::collections::HashMap;
 
 /// Settings are plain values: no motion statements inside them.
@@ -256,6 +258,9 @@ impl<'s> Parser<'s> {
             self.recover();
             return Err(());
         }
+        if let Some(dim) = example_dimension(spec) {
+            self.expect_dimension(&code, dim);
+        }
         Ok(SettingValue::Expr(code))
     }
 
@@ -293,4 +298,15 @@ impl<'s> Parser<'s> {
             }
         }
     }
+}
+
+/// The dimension of a setting, read from the quantity in its example
+/// (`dda 15 ms;` → a time); `None` for settings without units.
+fn example_dimension(spec: &SettingSpec) -> Option<pmo_stdlib::units::Dim> {
+    let example = spec.example;
+    lex(example)
+        .tokens
+        .iter()
+        .find(|t| t.kind == TokKind::Quantity)
+        .and_then(|t| units::dimension(t.unit.text(example)))
 }

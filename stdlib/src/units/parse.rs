@@ -99,34 +99,62 @@ pub fn simple_unit(name: &str) -> Option<Quantity> {
         .map(|&(_, v, d)| Quantity::new(v, d))
 }
 
-/// The known unit a misspelt name most likely meant: the same letters in
-/// another case (`MM`), a spelled-out or common alias (`sec`, `degrees`),
-/// a known unit with a trailing power (`m2` → `m^2`), or the nearest name by
-/// edit distance when it is close enough to be a typo (`msec` → `ms`).
+/// The known unit a misspelt name most likely meant (the first of
+/// [`suggest_units`] with no dimension expected).
 pub fn suggest_unit(name: &str) -> Option<String> {
-    if let Some(n) = UNIT_NAMES.iter().find(|n| n.eq_ignore_ascii_case(name)) {
-        return Some(n.to_string());
-    }
+    suggest_units(name, None).into_iter().next()
+}
+
+/// The known units a misspelt name may have meant, of dimension `dim` when
+/// the place it is written expects one: the same letters in another case
+/// (`MM`), a spelled-out or common alias (`sec`, `degrees`), a known unit
+/// with a trailing power (`m2` → `m^2`); else *every* name nearest by edit
+/// distance, when close enough to be a typo, names of the typo's length
+/// and first letter first (`mn` → `mm`, `ms`; for a length, `mm` alone). Offering one of
+/// several equally near units would let a user change a move's meaning
+/// (`100 m` for `100 mm`) by following the help.
+pub fn suggest_units(name: &str, dim: Option<Dim>) -> Vec<String> {
+    let fits = |unit: &str| dim.is_none_or(|d| parse_unit(unit).is_ok_and(|q| q.dim == d));
     let lower = name.to_lowercase();
-    if let Some((_, to)) = ALIASES.iter().find(|(from, _)| *from == lower) {
-        return Some(to.to_string());
-    }
     let stem = name.trim_end_matches(|c: char| c.is_ascii_digit());
-    if stem.len() < name.len() && simple_unit(stem).is_some() {
-        return Some(format!("{stem}^{}", &name[stem.len()..]));
+    let respelt = UNIT_NAMES
+        .iter()
+        .find(|n| n.eq_ignore_ascii_case(name))
+        .map(|n| n.to_string())
+        .or_else(|| {
+            ALIASES
+                .iter()
+                .find(|(from, _)| *from == lower)
+                .map(|(_, to)| to.to_string())
+        })
+        .or_else(|| {
+            (stem.len() < name.len() && simple_unit(stem).is_some())
+                .then(|| format!("{stem}^{}", &name[stem.len()..]))
+        });
+    if let Some(unit) = respelt.filter(|u| fits(u)) {
+        return vec![unit];
     }
     let len = name.chars().count();
     if len > 40 {
-        return None;
+        return Vec::new();
     }
     let limit = if len <= 3 { 1 } else { 2 };
     let first = name.chars().next();
-    UNIT_NAMES
+    let near: Vec<((usize, usize, bool), &str)> = UNIT_NAMES
         .iter()
-        .map(|n| (crate::suggest::edit_distance(name, n), n))
-        .filter(|&(dist, n)| dist <= limit && dist < n.chars().count().max(len))
-        .min_by_key(|&(dist, n)| (dist, first != n.chars().next()))
+        .filter(|n| fits(n))
+        .map(|n| {
+            let n_len = n.chars().count();
+            let dist = crate::suggest::edit_distance(name, n);
+            ((dist, n_len.abs_diff(len), first != n.chars().next()), *n)
+        })
+        .filter(|&((dist, _, _), n)| dist <= limit && dist < n.chars().count().max(len))
+        .collect();
+    let best = near.iter().map(|&(key, _)| key).min();
+    near.into_iter()
+        .filter(|&(key, _)| Some(key) == best)
         .map(|(_, n)| n.to_string())
+        .collect()
 }
 
 /// The SI value of one of the unit `text`: `"mm"` → 0.001 m, `"rad/s^2"`
@@ -265,4 +293,22 @@ fn read_exponent(chars: &[char], pos: &mut usize) -> Result<i32, String> {
             .ok_or("the exponent is too large")?;
     }
     Ok(if negative { -n } else { n })
+}
+
+#[cfg(test)]
+mod suggestion_tests {
+    use super::*;
+
+    #[test]
+    fn every_equally_near_unit_of_the_expected_dimension() {
+        assert_eq!(suggest_units("mn", None), ["mm", "ms"]);
+        assert_eq!(suggest_units("mn", Some(Dim::LENGTH)), ["mm"]);
+        assert_eq!(suggest_units("mn", Some(Dim::TIME)), ["ms"]);
+        assert_eq!(suggest_units("MM", Some(Dim::LENGTH)), ["mm"]);
+        assert_eq!(suggest_units("sec", Some(Dim::TIME)), ["s"]);
+        // a respelling of another dimension is no answer for this one
+        assert!(!suggest_units("sec", Some(Dim::LENGTH)).contains(&"s".to_string()));
+        assert_eq!(suggest_unit("msec").as_deref(), Some("ms"));
+        assert!(suggest_units("zzzzzz", None).is_empty());
+    }
 }
