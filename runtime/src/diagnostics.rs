@@ -2,12 +2,11 @@
 //! [`ScriptError`] points at its statement through the span id; Rhai's own
 //! errors (parse errors, undefined names, sandbox limits) carry a position in
 //! the generated code, which the [`SourceMap`] turns back into a user span.
-//! Every code and its wording come from [`pmo_lang::codes`]. Rhai's words
-//! about generated code pass through [`user_words`], so no message names a
-//! generated `__` function.
+//! Every code and its wording come from [`pmo_lang::codes`]. Messages made
+//! here pass through [`readable`]: no generated `__` name, no 300-digit number.
 
 use pmo_lang::codes::{self, ErrorCode};
-use pmo_lang::user_words::user_words;
+use pmo_lang::user_words::{short_numbers, user_words};
 use pmo_lang::{Diagnostic, SourceMap, Span};
 use rhai::{EvalAltResult, ParseError, ParseErrorType, Position};
 
@@ -18,9 +17,14 @@ fn user_span(pos: Position, map: &SourceMap) -> Option<Span> {
     map.user_span(pos.line()?, pos.position().unwrap_or(1))
 }
 
+/// Text from Rhai or the motion maths, in the user's words.
+fn readable(text: &str) -> String {
+    short_numbers(&user_words(text))
+}
+
 /// A diagnostic whose arguments may quote Rhai (and so generated names).
 fn diag(code: &ErrorCode, span: Span, args: &[&str]) -> Diagnostic {
-    let args: Vec<String> = args.iter().map(|a| user_words(a)).collect();
+    let args: Vec<String> = args.iter().map(|a| readable(a)).collect();
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     Diagnostic::new(code, span, &args)
 }
@@ -31,10 +35,10 @@ pub fn from_script_error(e: &ScriptError, map: &SourceMap, fallback: Span) -> Di
     Diagnostic {
         code: e.code.code,
         severity: e.code.severity,
-        message: user_words(&e.message()),
+        message: readable(&e.message()),
         span,
         labels: Vec::new(),
-        help: e.help_text().map(|h| user_words(&h)),
+        help: e.help_text().map(|h| readable(&h)),
     }
 }
 

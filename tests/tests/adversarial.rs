@@ -216,8 +216,9 @@ fn tail(text: &str) -> String {
     text[start..].to_string()
 }
 
-/// `--json` diagnostics: every one located; the expected code among them.
-fn judge_json(stdout: &str, case: &Case, name: &str) -> Vec<String> {
+/// `--json` diagnostics: every one located and coded, none naming generated
+/// code or printing a 300-digit number; the expected code among them.
+fn judge_json(stdout: &str, source: &str, case: &Case, name: &str) -> Vec<String> {
     let diags: Vec<serde_json::Value> = match serde_json::from_str(stdout) {
         Ok(v) => v,
         Err(e) => return vec![format!("{name}: --json output is not JSON ({e})")],
@@ -232,6 +233,18 @@ fn judge_json(stdout: &str, case: &Case, name: &str) -> Vec<String> {
         }
         if d["code"].as_str().is_none_or(|c| !c.starts_with('E')) {
             fails.push(format!("{name}: a diagnostic without a code: {d}"));
+        }
+        for text in [&d["message"], &d["help"]].iter().filter_map(|t| t.as_str()) {
+            if text.contains("__") && !source.contains("__") {
+                fails.push(format!("{name}: a message names generated code: {text}"));
+            }
+            let longest_number = text
+                .split(|c: char| !c.is_ascii_digit())
+                .map(str::len)
+                .max();
+            if longest_number > Some(20) {
+                fails.push(format!("{name}: a message with a 20-digit number: {text}"));
+            }
         }
     }
     if let Some(code) = &case.code {
@@ -277,7 +290,7 @@ fn run_case(path: &Path, dir: &Path) -> Vec<String> {
             Ok(r) => {
                 fails.extend(judge(&r, &case, &what));
                 if json {
-                    fails.extend(judge_json(&r.stdout, &case, &what));
+                    fails.extend(judge_json(&r.stdout, &source, &case, &what));
                 } else if let Some(code) = &case.code
                     && !r.stderr.contains(code.as_str())
                 {

@@ -56,8 +56,11 @@ pub(crate) enum Shape {
     Home,
 }
 
+/// Can `t` start the expression after a statement word? (`wait -1 s;`
+/// too: a negative value gets its error from the statement, not "`wait` is
+/// not defined".)
 fn starts_operand(t: Tok) -> bool {
-    t.kind.is_atom() || t.kind == TokKind::LParen
+    t.kind.is_atom() || matches!(t.kind, TokKind::LParen | TokKind::Minus)
 }
 
 impl<'s> Parser<'s> {
