@@ -7,7 +7,8 @@
 //! and the function's reads become `global::NAME`. A function reading a
 //! top-level variable that *is* reassigned gets warning E0403 (its value at
 //! call time would be ambiguous, and Rhai would fail with "variable not
-//! found").
+//! found"). A top-level `const` needs no rewriting, only its reads:
+//! functions see it as `global::NAME` too.
 
 use crate::codes;
 use crate::diagnostic::Diagnostic;
@@ -18,7 +19,8 @@ use std::collections::{HashMap, HashSet};
 
 #[derive(Debug, Default)]
 pub struct Globals {
-    /// Start of the top-level `let` token (or `path` statement) to emit as `const`.
+    /// Start of the top-level `let` token (or `path` statement) to emit as
+    /// `const` (a `const` token here is left as it is).
     pub make_const: HashSet<usize>,
     /// Start of an identifier token inside a function to emit as `global::NAME`.
     pub global_refs: HashSet<usize>,
@@ -57,7 +59,7 @@ pub fn analyse(ast: &Ast, source: &str) -> Globals {
                 for w in c.pieces.windows(2) {
                     if let [Piece::Tok(kw), Piece::Tok(name)] = w
                         && kw.kind == TokKind::Keyword
-                        && kw.text(source) == "let"
+                        && matches!(kw.text(source), "let" | "const")
                         && name.kind == TokKind::Ident
                     {
                         declare(name.text(source), kw.span.start);

@@ -179,3 +179,12 @@ fn a_byte_order_mark_is_skipped() {
     assert_eq!(d[0].span.text(source), "sx");
     assert_eq!(pmo_lang::line_col(source, d[0].span.start), (1, 8));
 }
+
+#[test]
+fn a_top_level_const_is_read_by_functions() {
+    let source = "const PITCH = 8;\nfn f(n) { n * PITCH }\nlet y = f(2);\n";
+    let t = pmo_lang::translate(source).unwrap();
+    assert!(t.rhai.contains("n * global::PITCH"), "{}", t.rhai);
+    let v: i64 = rhai::Engine::new().eval(&format!("{}\ny", t.rhai)).unwrap();
+    assert_eq!(v, 16);
+}
