@@ -2,8 +2,9 @@
 //! the unit after it into one quantity token.
 //!
 //! A word after a number (on the same line, spaces allowed between) is a unit
-//! when it is a known unit name. A Rhai keyword (`in`) or one of pmo's own
-//! words (`cw`, `cruise`, `clamp`, …) never is; any other word there is an
+//! when it is a known unit name. A Rhai keyword or one of pmo's own words
+//! (`cw`, `cruise`, `clamp`, …) never is, except `in`: the inch when no
+//! operand follows it (`3 in list` is Rhai's `in`); any other word there is an
 //! unknown unit (plain Rhai never has a name right after a number). A unit is
 //! written without internal spaces: after `mm`, a directly attached `/s`,
 //! `*s`, `^2` or `²` continues it, but only with a known unit name, so
@@ -238,6 +239,26 @@ fn factor<'s>(source: &'s str, raws: &[Raw], mut i: usize) -> Option<(&'s str, u
     Some((name, i))
 }
 
+/// Can a token of this kind start an operand? After `3 in`, one makes
+/// `in` Rhai's containment operator (`3 in list`); anything else (`;`,
+/// `,`, `)`, an operator, `/s`) makes it the inch (`1 in`, `(2 in, 3 in)`).
+fn starts_operand(kind: RawKind) -> bool {
+    matches!(
+        kind,
+        RawKind::Ident
+            | RawKind::Int
+            | RawKind::RadixInt
+            | RawKind::Float
+            | RawKind::Str(_)
+            | RawKind::Template(_)
+            | RawKind::RawStr(_)
+            | RawKind::Char
+            | RawKind::LParen
+            | RawKind::LBracket
+            | RawKind::MapStart
+    )
+}
+
 /// If the number at `raws[n]` has a unit after it, returns the index of the
 /// first raw token after the unit (diagnosing an unknown first name).
 fn fold_unit(source: &str, raws: &[Raw], n: usize, diags: &mut Vec<Diagnostic>) -> Option<usize> {
@@ -248,7 +269,8 @@ fn fold_unit(source: &str, raws: &[Raw], n: usize, diags: &mut Vec<Diagnostic>) 
         return None;
     }
     let (name, mut next) = factor(source, raws, n + 1)?;
-    if is_keyword(name) || MOTION_WORDS_AFTER_NUMBER.contains(&name) {
+    let inch = name == "in" && !raws.get(next).is_some_and(|r| starts_operand(r.kind));
+    if (is_keyword(name) && !inch) || MOTION_WORDS_AFTER_NUMBER.contains(&name) {
         return None;
     }
     let known = units::is_unit_name(name);
@@ -337,7 +359,16 @@ mod tests {
 
     #[test]
     fn keywords_and_motion_words_are_never_units() {
-        assert!(units_of("for i in 0..n {} radius 5 cw; x == 3 in y").is_empty());
+        assert!(units_of("for i in 0..n {} radius 5 cw; x == 3 in y; 3 in [1]").is_empty());
+    }
+
+    #[test]
+    fn in_after_a_number_is_the_inch_unless_an_operand_follows() {
+        assert_eq!(
+            units_of("let a = 1 in; (2 in, 3 in) 4 in/s 5 in + 1"),
+            ["in", "in", "in", "in/s", "in"]
+        );
+        assert!(units_of("3 in list; 3 in (1, 2)").is_empty());
     }
 
     #[test]

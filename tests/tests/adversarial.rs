@@ -234,7 +234,10 @@ fn judge_json(stdout: &str, source: &str, case: &Case, name: &str) -> Vec<String
         if d["code"].as_str().is_none_or(|c| !c.starts_with('E')) {
             fails.push(format!("{name}: a diagnostic without a code: {d}"));
         }
-        for text in [&d["message"], &d["help"]].iter().filter_map(|t| t.as_str()) {
+        for text in [&d["message"], &d["help"]]
+            .iter()
+            .filter_map(|t| t.as_str())
+        {
             if text.contains("__") && !source.contains("__") {
                 fails.push(format!("{name}: a message names generated code: {text}"));
             }
