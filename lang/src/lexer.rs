@@ -14,7 +14,7 @@
 //! become diagnostics and the rest is still lexed.
 
 use crate::codes;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, MAX_REPORTED};
 use crate::span::Span;
 use crate::token::{RawKind, Terminated, Tok, TokKind, is_keyword};
 use crate::units;
@@ -276,7 +276,11 @@ fn fold_unit(source: &str, raws: &[Raw], n: usize, diags: &mut Vec<Diagnostic>) 
     let known = units::is_unit_name(name);
     if !known {
         let name_span = Span::new(first.span.start, first.span.start + name.len());
-        let help = units::unknown_unit_help(name, None);
+        // past the reported ones (see `diagnostic::cap`) only the count matters
+        let help = match diags.len() < MAX_REPORTED {
+            true => units::unknown_unit_help(name, None),
+            false => String::new(),
+        };
         diags.push(Diagnostic::new(
             &codes::UNKNOWN_UNIT,
             name_span,

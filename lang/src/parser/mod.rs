@@ -17,7 +17,7 @@ pub mod settings;
 mod settings_block;
 
 use crate::codes;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, MAX_REPORTED};
 use crate::lexer::lex;
 use crate::span::Span;
 use crate::token::{Tok, TokKind};
@@ -179,9 +179,10 @@ impl<'s> Parser<'s> {
             if scaled(i.checked_sub(1).and_then(|j| pieces.get(j))) || scaled(pieces.get(i + 1)) {
                 continue;
             }
-            let lexer = &self.diags[..self.lexer_diags];
-            let at = lexer.partition_point(|d| d.span.start < q.unit.start);
-            let Some(d) = self.diags[at..self.lexer_diags]
+            // past the reported ones (see `diagnostic::cap`) only the count matters
+            let reported = self.lexer_diags.min(MAX_REPORTED);
+            let at = self.diags[..reported].partition_point(|d| d.span.start < q.unit.start);
+            let Some(d) = self.diags[at..reported]
                 .iter_mut()
                 .take_while(|d| d.span.start == q.unit.start)
                 .find(|d| d.code == codes::UNKNOWN_UNIT.code)
