@@ -286,9 +286,15 @@ fn run_case(path: &Path, dir: &Path) -> Vec<String> {
         other => return vec![format!("{name}: unknown command {other}")],
     };
     let mut fails = Vec::new();
+    let program = dir.join("out.json");
     for (args, json) in runs {
         let what = format!("{name} ({})", args[..args.len() - 1].join(" "));
-        match run(&args, &case, dir) {
+        let _ = std::fs::remove_file(&program);
+        let result = run(&args, &case, dir);
+        if case.command == "compile" && case.exit == 0 && !program.exists() {
+            fails.push(format!("{what}: wrote no program"));
+        }
+        match result {
             Err(e) => fails.push(format!("{what}: {e}")),
             Ok(r) => {
                 fails.extend(judge(&r, &case, &what));
@@ -345,6 +351,10 @@ fn generated() -> Vec<(String, String)> {
     cases.push((
         "warning_past_column_65535.pmo".into(),
         format!("// expect: ok E0305\nrobot puma560 {{ elbow up;{pad}elbow up; }}\n"),
+    ));
+    cases.push((
+        "compile_with_warning_past_column_65535.pmo".into(),
+        format!("// expect: ok E0305\n// command: compile\nrobot puma560 {{ elbow up;{pad}elbow up; }}\n"),
     ));
     let lines = "\n".repeat(70_000);
     cases.push((
