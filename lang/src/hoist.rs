@@ -1,16 +1,17 @@
 //! Constant quantities hoisted out of code that runs many times.
 //!
-//! `__q(300.0, "mm")` parses its unit at every evaluation; in a loop body,
-//! a function or a closure (a speed law runs at every path sample) that is
-//! most of the cost of plain Rhai. Such a quantity becomes a constant
-//! defined once at the start of the generated code, read by name (as
-//! `global::NAME` in function bodies, which see no outer variable; Rhai
-//! resolves `global::` only there). The name is a hash
-//! of the constant's text, so it means the same value in every translation:
-//! a REPL session translates each entry on its own, and a function defined
-//! in one entry still reads the right constant after a later one.
-//! Straight-line top-level code runs once and keeps its `__q` calls; at most
-//! [`MAX_HOISTED`] distinct constants per translation, the rest stay inline.
+//! `__q(300.0, "mm")` parses its unit at every evaluation; in a loop body
+//! or a closure (a speed law runs at every path sample) that is most of the
+//! cost of plain Rhai. Such a quantity becomes a constant defined once at
+//! the start of the generated code and read by name (a closure captures
+//! it). The name is a hash of the constant's text, so it means the same
+//! value in every translation: a REPL session translates each entry on its
+//! own, and an entry declaring a constant again gives it the same value.
+//! Straight-line top-level code runs once and keeps its `__q` calls, and so
+//! do function bodies (they could read a constant only as `global::NAME`,
+//! which Rhai resolves among the constants of the calling run, not of the
+//! REPL entry that defined the function); at most [`MAX_HOISTED`] distinct
+//! constants per translation, the rest stay inline.
 
 use std::collections::HashMap;
 
@@ -40,10 +41,9 @@ pub(crate) struct Hoists {
 }
 
 impl Hoists {
-    /// What to write for the quantity `call` found at `user`: its constant
-    /// (`global::NAME` in a function body, which sees no outer variable),
+    /// What to write for the quantity `call` found at `user`: its constant,
     /// or the call itself once [`MAX_HOISTED`] constants exist.
-    pub fn reference(&mut self, call: String, user: Span, in_fn: bool) -> String {
+    pub fn reference(&mut self, call: String, user: Span) -> String {
         let i = match self.by_call.get(&call) {
             Some(&i) => i,
             None if self.list.len() == MAX_HOISTED || call.len() > MAX_CALL => return call,
@@ -54,11 +54,7 @@ impl Hoists {
                 self.list.len() - 1
             }
         };
-        let name = &self.list[i].name;
-        match in_fn {
-            true => format!("global::{name}"),
-            false => name.clone(),
-        }
+        self.list[i].name.clone()
     }
 
     /// The definitions, each followed by a space, to go before the
@@ -90,12 +86,12 @@ mod tests {
     #[test]
     fn one_constant_per_distinct_quantity_up_to_the_limit() {
         let mut h = Hoists::default();
-        let a = h.reference("__q(3.0, \"mm\")".into(), Span::new(0, 4), true);
-        let b = h.reference("__q(3.0, \"mm\")".into(), Span::new(9, 13), false);
-        assert_eq!(a, format!("global::{b}"));
+        let a = h.reference("__q(3.0, \"mm\")".into(), Span::new(0, 4));
+        let b = h.reference("__q(3.0, \"mm\")".into(), Span::new(9, 13));
+        assert_eq!(a, b);
         assert!(b.starts_with("__q_"));
         for i in 0..MAX_HOISTED * 2 {
-            h.reference(format!("__q({i}.0, \"s\")"), Span::at(i), false);
+            h.reference(format!("__q({i}.0, \"s\")"), Span::at(i));
         }
         assert_eq!(h.list.len(), MAX_HOISTED);
         let (text, entries) = h.prelude();

@@ -89,8 +89,7 @@ struct Emitter<'s, 'g> {
     /// may run many times, so their quantities are hoisted.
     repeated: usize,
     hoisted: Hoists,
-    /// How many function bodies around the current piece (they read
-    /// top-level constants as `global::NAME`).
+    /// How many function bodies around the current piece.
     in_fn: usize,
 }
 
@@ -215,9 +214,13 @@ impl Emitter<'_, '_> {
                 let minus = if q.minus.is_some() { "-" } else { "" };
                 let unit = q.unit.text(self.src);
                 let call = format!("__q({minus}{number}, {})", rhai_string(unit));
-                let text = match self.repeated {
-                    0 => call,
-                    _ => self.hoisted.reference(call, q.span, self.in_fn > 0),
+                // function bodies keep their calls: they would read a hoisted
+                // constant as `global::NAME`, which Rhai resolves only among
+                // the constants of the run that calls them, and a REPL calls a
+                // function in later runs than the one that defined it
+                let text = match (self.repeated, self.in_fn) {
+                    (1.., 0) => self.hoisted.reference(call, q.span),
+                    _ => call,
                 };
                 self.replace(q.span, &text);
             }

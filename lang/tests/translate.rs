@@ -164,9 +164,9 @@ fn quantities_in_loops_are_hoisted_once() {
     );
     assert_eq!(t.rhai.matches(", __q_").count(), 2, "{}", t.rhai);
     assert_eq!(t.rhai.lines().count(), 2);
-    // function bodies see top-level constants only through `global::`
-    let t = pmo_lang::translate("fn f() { 300 mm }").unwrap();
-    assert!(t.rhai.contains("{ global::__q_"), "{}", t.rhai);
+    // function bodies keep their calls (a REPL calls them in later runs)
+    let t = pmo_lang::translate("fn f() { for i in 0..2 { wait 300 mm; } }").unwrap();
+    assert!(!t.rhai.contains("__q_"), "{}", t.rhai);
 }
 
 #[test]
