@@ -135,6 +135,10 @@ impl Excerpt {
                 text.push('\n');
             }
         }
+        // a caret at the end of the file needs a char to stand under
+        if points.last() == Some(&source.len()) {
+            text.push(' ');
+        }
         Excerpt {
             name,
             text,
