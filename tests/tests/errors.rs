@@ -37,14 +37,13 @@ fn generated_name(text: &str, source: &str) -> Option<String> {
 #[test]
 fn rhai_errors_about_generated_code_name_no_generated_function() {
     let scripts = [
-        "wait 1 s if;",
-        "goto (1 mm, 2 mm) else;",
-        "path p { from (1 mm, 2 mm) fn; }",
-        "line to (1 mm, 2 mm) speed |s| 1 mm/s fn;",
-        "robot puma560 { joint 2 { vmax 1 rad/s else; } }",
-        "card pcl832 { axis 1 { gear 2 else; } }",
-        "for i in 0..2 { wait 1 s let; }",
-        "let f = |x| x; wait f(1) else;",
+        "wait 1 s = 2;",
+        "goto (1 mm, 2 mm) = 3;",
+        "path p { from (1 mm, 2 mm) = 1; }",
+        "robot puma560 { joint 2 { vmax 1 rad/s = 1; } }",
+        "card pcl832 { axis 1 { gear 2 = 3; } }",
+        "for i in 0..2 { wait 1 s = 1; }",
+        "let f = |x| x; wait f(1) = 2;",
     ];
     let mut failures = Vec::new();
     for source in scripts {

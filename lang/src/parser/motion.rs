@@ -25,7 +25,8 @@ pub(crate) fn first_adjacent(code: &Code) -> Option<Span> {
     let mut prev_operand = false;
     for piece in &code.pieces {
         let (starts, span) = match piece {
-            Piece::Tok(t) => (t.kind.is_atom(), t.span),
+            // a keyword after an operand (`wait 1 s if …`) starts the next statement
+            Piece::Tok(t) => (t.kind.is_atom() || t.kind == TokKind::Keyword, t.span),
             Piece::Quantity(q) => (q.minus.is_none(), q.span),
             Piece::Point(p) => (true, p.span),
             _ => (false, Span::default()),
