@@ -136,6 +136,31 @@ fn innermost_span(e: &EvalAltResult, map: &SourceMap) -> Option<Span> {
     }
 }
 
+/// What Rhai found at `pos` of the generated code, quoted: the word or
+/// symbol there (`` `=` ``), "the end of the file", or "something else".
+fn found_at(pos: Position, map: &SourceMap) -> String {
+    let at = pos
+        .line()
+        .and_then(|line| map.generated_offset(line, pos.position().unwrap_or(1)));
+    let Some(rest) = at.and_then(|at| map.generated().get(at..)) else {
+        return "something else".into();
+    };
+    let word = |c: char| c.is_alphanumeric() || c == '_';
+    let token: String = match rest.chars().next() {
+        None => return "the end of the file".into(),
+        Some(c) if word(c) => rest.chars().take_while(|&c| word(c)).take(24).collect(),
+        Some(_) => rest
+            .chars()
+            .take_while(|&c| !c.is_whitespace() && !word(c))
+            .take(3)
+            .collect(),
+    };
+    match token.is_empty() {
+        true => "something else".into(),
+        false => format!("`{token}`"),
+    }
+}
+
 /// A Rhai parse error of the generated code (lang catches most syntax
 /// errors first; what remains is plain-Rhai syntax lang passes through).
 pub fn from_parse(e: &ParseError, map: &SourceMap, limits: &Limits, whole: Span) -> Diagnostic {
@@ -144,7 +169,7 @@ pub fn from_parse(e: &ParseError, map: &SourceMap, limits: &Limits, whole: Span)
         ParseErrorType::MissingToken(token, what) => diag(
             &codes::EXPECTED,
             span,
-            &[&format!("`{token}`"), "something else", what],
+            &[&format!("`{token}`"), &found_at(e.1, map), what],
         ),
         ParseErrorType::ExprTooDeep => diag(
             &codes::DATA_TOO_LARGE,

@@ -33,7 +33,8 @@ fn generated_name(text: &str, source: &str) -> Option<String> {
 }
 
 /// Scripts whose errors come from Rhai looking at generated code: their
-/// messages speak of statements, never of `__` functions.
+/// messages speak of statements, never of `__` functions, and say what
+/// was found (each script has a stray `=`).
 #[test]
 fn rhai_errors_about_generated_code_name_no_generated_function() {
     let scripts = [
@@ -52,6 +53,10 @@ fn rhai_errors_about_generated_code_name_no_generated_function() {
             continue;
         };
         for d in &diags {
+            // Rhai's "expected `,`" says what it found instead
+            if d.code == "E0201" && !d.message.ends_with("found `=`") {
+                failures.push(format!("{source}: {}", d.message));
+            }
             for text in std::iter::once(&d.message).chain(&d.help) {
                 if let Some(name) = generated_name(text, source) {
                     failures.push(format!("{source}: {} names `{name}`: {text}", d.code));
