@@ -16,9 +16,12 @@
 
 pub mod codes;
 pub mod diagnostic;
+mod generated;
 pub mod globals;
 pub mod highlight;
+mod hoist;
 pub mod lexer;
+pub mod line_index;
 pub mod parser;
 pub mod render;
 pub mod source_map;
@@ -27,9 +30,11 @@ pub mod suggest;
 pub mod token;
 pub mod translate;
 pub mod units;
+pub mod user_words;
 
 pub use diagnostic::{Diagnostic, Label, Severity, line_col, to_json};
 pub use highlight::{TokenClass, highlight};
+pub use line_index::LineIndex;
 pub use parser::parse;
 pub use render::render;
 pub use source_map::SourceMap;

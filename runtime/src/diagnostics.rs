@@ -2,9 +2,11 @@
 //! [`ScriptError`] points at its statement through the span id; Rhai's own
 //! errors (parse errors, undefined names, sandbox limits) carry a position in
 //! the generated code, which the [`SourceMap`] turns back into a user span.
-//! Every code and its wording come from [`pmo_lang::codes`].
+//! Every code and its wording come from [`pmo_lang::codes`]. Messages made
+//! here pass through [`readable`]: no generated `__` name, no 300-digit number.
 
 use pmo_lang::codes::{self, ErrorCode};
+use pmo_lang::user_words::{short_numbers, user_words};
 use pmo_lang::{Diagnostic, SourceMap, Span};
 use rhai::{EvalAltResult, ParseError, ParseErrorType, Position};
 
@@ -15,23 +17,29 @@ fn user_span(pos: Position, map: &SourceMap) -> Option<Span> {
     map.user_span(pos.line()?, pos.position().unwrap_or(1))
 }
 
+/// Text from Rhai or the motion maths, in the user's words.
+fn readable(text: &str) -> String {
+    short_numbers(&user_words(text))
+}
+
+/// A diagnostic whose arguments may quote Rhai (and so generated names).
 fn diag(code: &ErrorCode, span: Span, args: &[&str]) -> Diagnostic {
-    Diagnostic::new(code, span, args)
+    let args: Vec<String> = args.iter().map(|a| readable(a)).collect();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    Diagnostic::new(code, span, &args)
 }
 
 /// A pmo function's error: at its span id, else at `fallback`.
 pub fn from_script_error(e: &ScriptError, map: &SourceMap, fallback: Span) -> Diagnostic {
     let span = e.span_id.and_then(|id| map.span(id)).unwrap_or(fallback);
-    let mut d = Diagnostic {
+    Diagnostic {
         code: e.code.code,
         severity: e.code.severity,
-        message: e.message(),
+        message: readable(&e.message()),
         span,
         labels: Vec::new(),
-        help: None,
-    };
-    d.help = e.help_text();
-    d
+        help: e.help_text().map(|h| readable(&h)),
+    }
 }
 
 /// Any error of running the generated code.
@@ -128,6 +136,31 @@ fn innermost_span(e: &EvalAltResult, map: &SourceMap) -> Option<Span> {
     }
 }
 
+/// What Rhai found at `pos` of the generated code, quoted: the word or
+/// symbol there (`` `=` ``), "the end of the file", or "something else".
+fn found_at(pos: Position, map: &SourceMap) -> String {
+    let at = pos
+        .line()
+        .and_then(|line| map.generated_offset(line, pos.position().unwrap_or(1)));
+    let Some(rest) = at.and_then(|at| map.generated().get(at..)) else {
+        return "something else".into();
+    };
+    let word = |c: char| c.is_alphanumeric() || c == '_';
+    let token: String = match rest.chars().next() {
+        None => return "the end of the file".into(),
+        Some(c) if word(c) => rest.chars().take_while(|&c| word(c)).take(24).collect(),
+        Some(_) => rest
+            .chars()
+            .take_while(|&c| !c.is_whitespace() && !word(c))
+            .take(3)
+            .collect(),
+    };
+    match token.is_empty() {
+        true => "something else".into(),
+        false => format!("`{token}`"),
+    }
+}
+
 /// A Rhai parse error of the generated code (lang catches most syntax
 /// errors first; what remains is plain-Rhai syntax lang passes through).
 pub fn from_parse(e: &ParseError, map: &SourceMap, limits: &Limits, whole: Span) -> Diagnostic {
@@ -136,7 +169,7 @@ pub fn from_parse(e: &ParseError, map: &SourceMap, limits: &Limits, whole: Span)
         ParseErrorType::MissingToken(token, what) => diag(
             &codes::EXPECTED,
             span,
-            &[&format!("`{token}`"), "something else", what],
+            &[&format!("`{token}`"), &found_at(e.1, map), what],
         ),
         ParseErrorType::ExprTooDeep => diag(
             &codes::DATA_TOO_LARGE,

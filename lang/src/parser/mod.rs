@@ -17,11 +17,23 @@ pub mod settings;
 mod settings_block;
 
 use crate::codes;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, MAX_REPORTED};
 use crate::lexer::lex;
 use crate::span::Span;
 use crate::token::{Tok, TokKind};
+use crate::units;
 pub use ast::*;
+pub use motion::STATEMENT_WORDS;
+use pmo_stdlib::units::Dim;
+
+/// How deep brackets and blocks may nest (`(`, `[`, `{`, `#{`, points,
+/// `path` bodies, all counted together). The parser, the globals analysis
+/// and translation recurse once per level; this bound, checked before each
+/// descent, keeps them well inside a 2 MB thread stack in a debug build
+/// (Rust's default for spawned threads, where the REPL and embedders run).
+/// Rhai's own expression depth limit is of the same order, so a script this
+/// deep is far past anything a person writes.
+pub const MAX_NESTING: usize = 64;
 
 /// Parses a whole script. The diagnostics include the lexer's.
 pub fn parse(source: &str) -> (Ast, Vec<Diagnostic>) {
@@ -35,6 +47,8 @@ pub fn parse(source: &str) -> (Ast, Vec<Diagnostic>) {
         source,
         tokens,
         pos: 0,
+        depth: 0,
+        lexer_diags: lexed.diagnostics.len(),
         diags: lexed.diagnostics,
     };
     let items = p.items(Ctx::TOP);
@@ -65,6 +79,10 @@ pub(crate) struct Parser<'s> {
     pub source: &'s str,
     pub tokens: Vec<Tok>,
     pub pos: usize,
+    /// Groups entered and not yet left (see [`MAX_NESTING`]).
+    pub depth: usize,
+    /// `diags[..lexer_diags]` are the lexer's, in source order.
+    pub lexer_diags: usize,
     pub diags: Vec<Diagnostic>,
 }
 
@@ -149,6 +167,74 @@ impl<'s> Parser<'s> {
         self.diags.push(d);
     }
 
+    /// `code` is a value of dimension `dim` (a point's coordinate is a
+    /// length, `wait`'s argument a time): the unknown units of its terms
+    /// (quantities not multiplied or divided) get suggestions of that
+    /// dimension, when there are any.
+    pub fn expect_dimension(&mut self, code: &Code, dim: Dim) {
+        let pieces = &code.pieces;
+        for (i, piece) in pieces.iter().enumerate() {
+            let Piece::Quantity(q) = piece else { continue };
+            let scaled = |p: Option<&Piece>| matches!(p, Some(Piece::Tok(t)) if matches!(t.kind, TokKind::Star | TokKind::Slash));
+            if scaled(i.checked_sub(1).and_then(|j| pieces.get(j))) || scaled(pieces.get(i + 1)) {
+                continue;
+            }
+            // past the reported ones (see `diagnostic::cap`) only the count matters
+            let reported = self.lexer_diags.min(MAX_REPORTED);
+            let at = self.diags[..reported].partition_point(|d| d.span.start < q.unit.start);
+            let Some(d) = self.diags[at..reported]
+                .iter_mut()
+                .take_while(|d| d.span.start == q.unit.start)
+                .find(|d| d.code == codes::UNKNOWN_UNIT.code)
+            else {
+                continue;
+            };
+            let name = d.span.text(self.source);
+            if !units::suggest_units(name, Some(dim)).is_empty() {
+                d.help = Some(units::unknown_unit_help(name, Some(dim)));
+            }
+        }
+    }
+
+    /// Enters the group that `open` (just consumed) opens. Past
+    /// [`MAX_NESTING`] the group is diagnosed and skipped, without
+    /// recursion, to its matching closer; then `false`. A `true` must be
+    /// paired with [`Parser::leave`].
+    pub fn enter(&mut self, open: Tok) -> bool {
+        if self.depth < MAX_NESTING {
+            self.depth += 1;
+            return true;
+        }
+        let text = self.text(open);
+        self.error(Diagnostic::new(
+            &codes::TOO_DEEPLY_NESTED,
+            open.span,
+            &[text, &MAX_NESTING.to_string()],
+        ));
+        let mut depth = 1usize;
+        while let Some(t) = self.peek() {
+            self.pos += 1;
+            match t.kind {
+                TokKind::LParen | TokKind::LBracket | TokKind::LBrace | TokKind::MapStart => {
+                    depth += 1
+                }
+                TokKind::RParen | TokKind::RBracket | TokKind::RBrace => {
+                    depth -= 1;
+                    if depth == 0 {
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        false
+    }
+
+    /// Leaves a group [`Parser::enter`] entered.
+    pub fn leave(&mut self) {
+        self.depth -= 1;
+    }
+
     /// Skips to the end of the current statement: past a depth-0 `;`, or up
     /// to (not past) the `}` that closes the enclosing block.
     pub fn recover(&mut self) {
@@ -212,13 +298,25 @@ impl<'s> Parser<'s> {
     }
 
     /// A diagnostic at the current position for a statement missing its `;`.
-    /// Returns the `;` if there is one; `}` and the end are fine too.
+    /// Returns the `;` if there is one; a `}` that closes the block ends
+    /// the statement too (as in Rhai). The end of the file does not: a
+    /// statement cut short there (a truncated file, a REPL entry typed
+    /// half) is reported at its end.
     pub fn end_of_statement(&mut self, what: &str) -> Result<Option<Tok>, ()> {
         if let Some(semi) = self.eat(TokKind::Semi) {
             return Ok(Some(semi));
         }
-        if self.peek().is_none() || self.at(TokKind::RBrace) {
+        if self.at(TokKind::RBrace) {
             return Ok(None);
+        }
+        if self.peek().is_none() {
+            let end = Span::at(self.prev_end());
+            self.error(Diagnostic::new(
+                &codes::MISSING_SEMICOLON,
+                end,
+                &[what, "the end of the file"],
+            ));
+            return Err(());
         }
         let found = self.found();
         self.error(Diagnostic::new(

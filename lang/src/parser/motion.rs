@@ -9,6 +9,12 @@ use crate::diagnostic::Diagnostic;
 use crate::span::Span;
 use crate::suggest;
 use crate::token::{Tok, TokKind};
+use pmo_stdlib::units::Dim;
+
+/// The words that start a motion statement.
+pub const STATEMENT_WORDS: &[&str] = &[
+    "robot", "card", "path", "from", "line", "arc", "move", "goto", "wait", "home",
+];
 
 /// The velocity profiles a `move` takes.
 pub const PROFILES: &[&str] = &["cruise", "time_optimal", "constant_energy", "speed"];
@@ -19,7 +25,8 @@ pub(crate) fn first_adjacent(code: &Code) -> Option<Span> {
     let mut prev_operand = false;
     for piece in &code.pieces {
         let (starts, span) = match piece {
-            Piece::Tok(t) => (t.kind.is_atom(), t.span),
+            // a keyword after an operand (`wait 1 s if …`) starts the next statement
+            Piece::Tok(t) => (t.kind.is_atom() || t.kind == TokKind::Keyword, t.span),
             Piece::Quantity(q) => (q.minus.is_none(), q.span),
             Piece::Point(p) => (true, p.span),
             _ => (false, Span::default()),
@@ -50,8 +57,11 @@ pub(crate) enum Shape {
     Home,
 }
 
+/// Can `t` start the expression after a statement word? (`wait -1 s;`
+/// too: a negative value gets its error from the statement, not "`wait` is
+/// not defined".)
 fn starts_operand(t: Tok) -> bool {
-    t.kind.is_atom() || t.kind == TokKind::LParen
+    t.kind.is_atom() || matches!(t.kind, TokKind::LParen | TokKind::Minus)
 }
 
 impl<'s> Parser<'s> {
@@ -159,10 +169,14 @@ impl<'s> Parser<'s> {
             }
             Shape::Wait => {
                 let kw = self.bump();
-                self.required(ctx, kw, "a duration", "for example `wait 500 ms;`", &|_| {
-                    false
-                })
-                .map(MotionKind::Wait)
+                let duration =
+                    self.required(ctx, kw, "a duration", "for example `wait 500 ms;`", &|_| {
+                        false
+                    });
+                if let Ok(d) = &duration {
+                    self.expect_dimension(d, Dim::TIME);
+                }
+                duration.map(MotionKind::Wait)
             }
             Shape::Home => {
                 self.bump();
@@ -260,10 +274,19 @@ impl<'s> Parser<'s> {
         self.bump(); // path
         let name = self.name();
         let open = self.bump(); // {
+        if !self.enter(open) {
+            return Ok(MotionKind::Path(PathDecl {
+                name,
+                body: Vec::new(),
+                open,
+                close: None,
+            }));
+        }
         let body = self.block_items(Ctx {
             in_path: true,
             ..ctx
         });
+        self.leave();
         let close = self.eat(TokKind::RBrace);
         if close.is_none() {
             self.error(Diagnostic::new(
@@ -299,6 +322,8 @@ impl<'s> Parser<'s> {
                 );
                 return Err(());
             }
+            // `line to P line to Q;`: no profile ends P, so a missing `;` shows here
+            self.no_adjacent_operands(&to, kw)?;
             return Ok(MotionKind::Line { to, profile: None });
         }
         let profile = self.profile_after(ctx, kw, &to)?;
@@ -353,6 +378,9 @@ impl<'s> Parser<'s> {
                 }
                 self.error(d);
                 return Err(());
+            }
+            if is_radius {
+                self.expect_dimension(&value, Dim::LENGTH);
             }
             let dir = self.direction()?;
             if is_radius {
@@ -442,6 +470,18 @@ impl<'s> Parser<'s> {
                 && prev_operand
             {
                 let word = self.text(*t).to_string();
+                if STATEMENT_WORDS.contains(&word.as_str()) {
+                    // `line to P cruise` forgotten, then the next statement
+                    self.error(
+                        Diagnostic::new(
+                            &codes::MISSING_SEMICOLON,
+                            t.span,
+                            &[what, &format!("`{word}`")],
+                        )
+                        .with_label(kw.span, "this statement"),
+                    );
+                    return Err(());
+                }
                 let help = suggest::help_for(&word, PROFILES, "the profiles are");
                 self.error(
                     Diagnostic::new(&codes::UNKNOWN_PROFILE, t.span, &[&word, &help])
