@@ -267,6 +267,12 @@ codes! {
     NOT_PERMITTED = "E0907" "not-permitted" Error,
         "{0} is not permitted in this sandbox",
         help "the embedder must grant it";
+    MEMORY_LIMIT = "E0908" "memory-limit" Error,
+        "the script holds more than {0} of memory",
+        help "look for data that grows without end (an array pushed to in a loop); `--max-memory MB` raises the limit";
+    TIME_LIMIT = "E0909" "time-limit" Error,
+        "the script ran longer than {0}",
+        help "look for a loop that never ends or a heavy speed law; `--timeout SECONDS` raises the limit";
     INTERNAL = "E0999" "internal" Error,
         "internal error: {0}",
         help "this is a bug in pmo; please report it with the script that caused it";

@@ -3,6 +3,12 @@
 //! [`Session::run`] of the whole text; the REPL and embedders run one
 //! statement at a time.
 //!
+//! Each run has one sandbox budget ([`Budget`]) and runs on a thread of its
+//! own with a [`SCRIPT_STACK`] stack: Rhai's depth limits are counts, and at
+//! the limits a debug build needs about 20 MB of stack, more than a REPL's or
+//! an embedder's thread may have; on its own stack the limits are always
+//! reached first, whatever thread calls.
+//!
 //! A failed statement leaves the session as it was: the variables, the
 //! functions and the robot/card settings are restored, and a move that fails
 //! appends nothing (the motion compiler only commits whole moves). One gap
@@ -15,7 +21,12 @@ use pmo_stdlib::program::PulseProgram;
 use rhai::{AST, Dynamic, Engine, Scope};
 
 use crate::diagnostics;
-use crate::engine::{PmoEngine, ScriptError, StateHandle};
+use crate::engine::{Budget, PmoEngine, ScriptError, StateHandle};
+
+/// The stack a script runs on: twice what the deepest script the default
+/// limits allow needs in a debug build (64 calls, each 32 expressions deep).
+/// Only the pages used are backed by memory.
+pub const SCRIPT_STACK: usize = 64 << 20;
 
 /// What one successful [`Session::run`] gives back.
 #[derive(Debug, Clone)]
@@ -28,6 +39,7 @@ pub struct RunOutput {
 pub struct Session {
     factory: PmoEngine,
     engine: Engine,
+    budget: Budget,
     state: StateHandle,
     scope: Scope<'static>,
     /// Every function defined so far.
@@ -37,8 +49,10 @@ pub struct Session {
 impl Session {
     pub fn new(factory: &PmoEngine) -> Self {
         let state = StateHandle::default();
+        let budget = Budget::new(factory.limits);
         Session {
-            engine: factory.instance(state.clone()),
+            engine: factory.instance_with(state.clone(), &budget),
+            budget,
             factory: factory.clone(),
             state,
             scope: Scope::new(),
@@ -55,6 +69,22 @@ impl Session {
     /// error, diagnostics with spans into `source` and the session unchanged.
     pub fn run(&mut self, source: &str) -> Result<RunOutput, Vec<Diagnostic>> {
         let whole = Span::new(0, source.len().min(1));
+        let internal = |what: &str| vec![Diagnostic::new(&codes::INTERNAL, whole, &[what])];
+        std::thread::scope(|scope| {
+            let thread = std::thread::Builder::new()
+                .name("pmo-script".into())
+                .stack_size(SCRIPT_STACK)
+                .spawn_scoped(scope, || self.run_here(source, whole))
+                .map_err(|e| internal(&format!("cannot start the script's thread: {e}")))?;
+            thread
+                .join()
+                .unwrap_or_else(|_| Err(internal("the script's thread panicked")))
+        })
+    }
+
+    /// [`Session::run`] on the current thread.
+    fn run_here(&mut self, source: &str, whole: Span) -> Result<RunOutput, Vec<Diagnostic>> {
+        self.budget.restart();
         let t = pmo_lang::translate(source)?;
         let limits = self.factory.limits;
         let ast = self
@@ -67,10 +97,17 @@ impl Session {
         // A statement may complete some moves and then fail: the checkpoint
         // holds the compiler as it was, so the failed statement leaves nothing.
         let compiler_before = self.state.lock().compiler.clone();
-        match self
+        let result = self
             .engine
             .eval_ast_with_scope::<Dynamic>(&mut self.scope, &ast)
-        {
+            .map_err(|e| diagnostics::from_eval(&e, &t.map, &limits, whole))
+            // A built-in that swallows its callback's errors may have let the
+            // script end after the budget was spent.
+            .and_then(|value| match self.budget.spent() {
+                Some(e) => Err(diagnostics::from_script_error(&e, &t.map, whole)),
+                None => Ok(value),
+            });
+        match result {
             Ok(value) => {
                 self.functions = ast.clone_functions_only();
                 let mut warnings = t.warnings;
@@ -79,12 +116,12 @@ impl Session {
                 }
                 Ok(RunOutput { value, warnings })
             }
-            Err(e) => {
+            Err(d) => {
                 self.scope = scope_before;
                 let mut s = self.state.lock();
                 *s = settings_before;
                 s.compiler = compiler_before;
-                Err(vec![diagnostics::from_eval(&e, &t.map, &limits, whole)])
+                Err(vec![d])
             }
         }
     }

@@ -100,6 +100,8 @@ impl ScriptError {
         match err {
             EvalAltResult::ErrorRuntime(value, _) => value.clone().try_cast::<ScriptError>(),
             EvalAltResult::ErrorInFunctionCall(_, _, inner, _) => Self::from_rhai(inner),
+            // The budget stops a script with its error as the token.
+            EvalAltResult::ErrorTerminated(value, _) => value.clone().try_cast::<ScriptError>(),
             _ => None,
         }
     }

@@ -8,9 +8,11 @@
 //! registered function reads from its call context — no function is
 //! registered per session.
 //!
-//! The sandbox: operation count, call depth, expression depth, string, array
-//! and map sizes are bounded ([`Limits`]); there is no module resolver, so
-//! `import` finds nothing, and no function touches files.
+//! The sandbox: one [`Budget`] per run bounds operations, wall-clock time and
+//! memory, counting closures called from Rust and built-ins too; call depth
+//! and expression depth are Rhai's limits ([`Limits`]); there is no module
+//! resolver, so `import` finds nothing, no function touches files, and
+//! `sleep` is refused.
 
 /// Registers a native function of pmo's API in the shared module, in the
 /// global namespace so scripts call it without a module prefix. Defined
@@ -23,30 +25,43 @@ macro_rules! reg {
     };
 }
 
+pub mod budget;
 pub mod error;
+pub mod memory;
 mod motion;
 pub mod path;
 pub mod quantity;
+mod sandbox;
 pub mod settings;
 mod sim_settings;
 pub mod state;
 
 use std::sync::Arc;
+use std::time::Duration;
 
 use rhai::packages::{Package, StandardPackage};
 use rhai::{Engine, Module, OptimizationLevel, Shared};
 
+pub use budget::Budget;
 pub use error::ScriptError;
 pub use motion::PROFILES;
 pub use state::{MotionState, StateHandle};
 
-/// Bounds on what a script may use.
+/// Bounds on what a script may use. A zero (or `None`) means no bound.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Limits {
+    /// Operations per run, closures and callbacks included (E0902).
     pub max_operations: u64,
+    /// Wall-clock time per run (E0909).
+    pub timeout: Option<Duration>,
+    /// Heap bytes a run may add (E0908); enforced when the process counts its
+    /// allocations ([`memory::CountingAllocator`], installed by `pmo`).
+    pub max_memory: usize,
     pub max_call_levels: usize,
     pub max_expr_depth: usize,
     pub max_function_expr_depth: usize,
+    /// Sizes one built-in may create at once (`pad`, `blob`); without the
+    /// counting allocator Rhai also checks them after every change (E0904).
     pub max_string_size: usize,
     pub max_array_size: usize,
     pub max_map_size: usize,
@@ -55,10 +70,12 @@ pub struct Limits {
 
 impl Default for Limits {
     /// Generous for any motion script (a 10⁵-point path is about 10⁶
-    /// operations), small enough that a runaway script stops within a second.
+    /// operations), small enough that a runaway script stops within seconds.
     fn default() -> Self {
         Limits {
             max_operations: 5_000_000,
+            timeout: Some(Duration::from_secs(10)),
+            max_memory: 256 << 20,
             max_call_levels: 64,
             max_expr_depth: 64,
             max_function_expr_depth: 32,
@@ -97,6 +114,7 @@ impl PmoEngine {
         path::register(&mut api);
         settings::register(&mut api);
         motion::register(&mut api);
+        sandbox::register(&mut api);
         api.build_index();
         PmoEngine {
             modules: Arc::new(Modules {
@@ -112,22 +130,33 @@ impl PmoEngine {
         &self.modules.api
     }
 
-    /// A Rhai engine acting on `state`.
+    /// A Rhai engine acting on `state`, its budget started now.
     pub fn instance(&self, state: StateHandle) -> Engine {
+        self.instance_with(state, &Budget::new(self.limits))
+    }
+
+    /// A Rhai engine acting on `state` that spends `budget` (a session
+    /// restarts it at every run).
+    pub fn instance_with(&self, state: StateHandle, budget: &Budget) -> Engine {
         let mut e = Engine::new_raw();
         e.register_global_module(self.modules.std.clone());
         e.register_global_module(self.modules.api.clone());
         e.set_optimization_level(OptimizationLevel::Simple);
         let l = &self.limits;
-        e.set_max_operations(l.max_operations)
-            .set_max_call_levels(l.max_call_levels)
+        e.set_max_call_levels(l.max_call_levels)
             .set_max_expr_depths(l.max_expr_depth, l.max_function_expr_depth)
-            .set_max_string_size(l.max_string_size)
-            .set_max_array_size(l.max_array_size)
-            .set_max_map_size(l.max_map_size)
             .set_max_variables(l.max_variables)
             .set_max_strings_interned(1024);
-        e.set_default_tag(rhai::Dynamic::from(state));
+        if !memory::counting() {
+            // Rhai's checks walk a value after each change (quadratic), but
+            // without the allocator's count they are the only memory bound.
+            e.set_max_string_size(l.max_string_size)
+                .set_max_array_size(l.max_array_size)
+                .set_max_map_size(l.max_map_size);
+        }
+        let budget = budget.clone();
+        e.on_progress(move |_| budget.tick());
+        e.set_default_tag(rhai::Dynamic::from(StateHandle(state.0, self.limits)));
         // `print`/`debug` go nowhere by default: a script has no terminal.
         e.on_print(|_| {});
         e.on_debug(|_, _, _| {});

@@ -12,6 +12,7 @@ use rhai::NativeCallContext;
 
 use pmo_lang::codes;
 
+use super::Limits;
 use super::error::ScriptError;
 
 /// Robot and card as the script has set them, and the compiler once motion began.
@@ -98,9 +99,10 @@ impl MotionState {
     }
 }
 
-/// A session's motion state, shared between the session and its engine.
+/// A session's motion state, shared between the session and its engine, and
+/// the sandbox limits of that engine (for the built-ins that check sizes).
 #[derive(Clone, Default)]
-pub struct StateHandle(pub Arc<Mutex<MotionState>>);
+pub struct StateHandle(pub Arc<Mutex<MotionState>>, pub Limits);
 
 impl std::fmt::Debug for StateHandle {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -122,6 +124,11 @@ impl StateHandle {
         ctx.tag()
             .and_then(|t| t.clone().try_cast::<StateHandle>())
             .ok_or_else(|| ScriptError::new(&codes::INTERNAL, &["this engine has no motion state"]))
+    }
+
+    /// The limits of the engine running `ctx` (the defaults if it has no state).
+    pub fn limits(ctx: &NativeCallContext) -> Limits {
+        Self::of(ctx).map(|h| h.1).unwrap_or_default()
     }
 
     /// Runs `f` on the locked state; a motion statement inside a speed law
