@@ -7,6 +7,13 @@ static ALLOCATOR: pmo_runtime::engine::memory::CountingAllocator =
     pmo_runtime::engine::memory::CountingAllocator;
 
 fn main() {
+    // A file size limit (`ulimit -f`) then makes a write fail with an error
+    // pmo reports, instead of killing it halfway through writing a file.
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to "ignore" before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+    }
     let code = std::panic::catch_unwind(pmo_runtime::cli::main).unwrap_or_else(|_| {
         eprintln!("error[E0999]: internal error: pmo panicked; please report it with the script that caused it");
         pmo_runtime::cli::EXIT_SCRIPT

@@ -2,18 +2,25 @@
 
 use std::path::Path;
 
-use super::{EXIT_SCRIPT, EXIT_USAGE, Output, read_source, render};
+use super::{EXIT_SCRIPT, EXIT_USAGE, Output, display_name, read_source, render};
 use crate::compile::{CompileOptions, compile};
+use crate::engine::Limits;
 
-pub fn run(path: &Path, json: bool, out: &mut Output) -> i32 {
+pub fn run(path: &Path, json: bool, limits: &Limits, out: &mut Output) -> i32 {
     let Some(source) = read_source(path, out) else {
         return EXIT_USAGE;
     };
-    let (diags, code) = match compile(&source, &CompileOptions::default()) {
+    let (diags, code) = match compile(
+        &source,
+        &CompileOptions {
+            limits: Some(*limits),
+            ..CompileOptions::default()
+        },
+    ) {
         Ok(c) => (c.warnings, 0),
         Err(d) => (d, EXIT_SCRIPT),
     };
-    let name = path.display().to_string();
+    let name = display_name(path);
     if json {
         out.stdout
             .push_str(&pmo_lang::diagnostic::to_json(&diags, &name, &source));

@@ -1,12 +1,31 @@
 //! `pmo compile FILE [-o OUT] [--format json|csv]`.
+//!
+//! The output is written atomically ([`files::write_atomically`]) and never
+//! onto the script itself.
 
 use std::path::Path;
 
-use super::{EXIT_USAGE, Format, Output, compile_file};
+use super::{EXIT_USAGE, Format, Output, compile_file, files};
 use crate::compile::program_json;
+use crate::engine::Limits;
 
-pub fn run(path: &Path, output: Option<&Path>, format: Format, out: &mut Output) -> i32 {
-    let (_, c) = match compile_file(path, out) {
+pub fn run(
+    path: &Path,
+    output: Option<&Path>,
+    format: Format,
+    limits: &Limits,
+    out: &mut Output,
+) -> i32 {
+    if let Some(o) = output
+        && files::same_file(path, o)
+    {
+        out.stderr.push_str(&format!(
+            "error: {} is the script itself; choose another output file\n",
+            o.display()
+        ));
+        return EXIT_USAGE;
+    }
+    let (_, c) = match compile_file(path, limits, out) {
         Ok(c) => c,
         Err(code) => return code,
     };
@@ -22,7 +41,7 @@ pub fn run(path: &Path, output: Option<&Path>, format: Format, out: &mut Output)
             }
             0
         }
-        Some(o) => match std::fs::write(o, text) {
+        Some(o) => match files::write_atomically(o, text.as_bytes()) {
             Ok(()) => 0,
             Err(e) => {
                 out.stderr

@@ -1,9 +1,12 @@
 //! The `pmo` command: `check`, `compile`, `run`.
 //!
-//! Exit codes: 0 ok, 1 the script has errors, 2 usage error or unreadable file.
+//! Exit codes: 0 ok, 1 the script has errors, 2 usage error, unreadable
+//! input or unwritable output, 3 (run) the execution stopped on a fault.
+//! A script named `-` is read from standard input.
 
 mod check;
 mod compile;
+mod files;
 mod progress;
 mod run;
 
@@ -12,6 +15,8 @@ use std::path::{Path, PathBuf};
 
 use clap::{Parser, Subcommand, ValueEnum};
 use pmo_lang::Diagnostic;
+
+use crate::engine::Limits;
 
 /// Exit code: the script has errors.
 pub const EXIT_SCRIPT: i32 = 1;
@@ -27,6 +32,43 @@ pub const EXIT_USAGE: i32 = 2;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    #[command(flatten)]
+    pub sandbox: Sandbox,
+}
+
+/// The script's budget (0: no limit), for every command.
+#[derive(clap::Args, Debug, Clone)]
+pub struct Sandbox {
+    /// Operations the script may run, closures and callbacks included.
+    #[arg(long, global = true, value_name = "N", default_value_t = Limits::default().max_operations)]
+    pub max_operations: u64,
+    /// Seconds the script may run (wall clock).
+    #[arg(long, global = true, value_name = "SECONDS", default_value = "10", value_parser = parse_seconds)]
+    pub timeout: f64,
+    /// Megabytes of memory the script may hold.
+    #[arg(long, global = true, value_name = "MB", default_value_t = Limits::default().max_memory >> 20)]
+    pub max_memory: usize,
+}
+
+impl Sandbox {
+    pub fn limits(&self) -> Limits {
+        Limits {
+            max_operations: self.max_operations,
+            timeout: (self.timeout > 0.0).then(|| std::time::Duration::from_secs_f64(self.timeout)),
+            max_memory: self.max_memory.saturating_mul(1 << 20),
+            ..Limits::default()
+        }
+    }
+}
+
+/// A time limit in seconds: finite and not negative.
+fn parse_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(s) if s.is_finite() && (0.0..=1e9).contains(&s) => Ok(s),
+        _ => Err(format!(
+            "`{text}` is not a number of seconds from 0 to 1e9 (0: no limit)"
+        )),
+    }
 }
 
 #[derive(Subcommand, Debug)]
@@ -103,13 +145,14 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
             return code;
         }
     };
+    let limits = cli.sandbox.limits();
     match cli.command {
-        Command::Check { file, json } => check::run(&file, json, out),
+        Command::Check { file, json } => check::run(&file, json, &limits, out),
         Command::Compile {
             file,
             output,
             format,
-        } => compile::run(&file, output.as_deref(), format, out),
+        } => compile::run(&file, output.as_deref(), format, &limits, out),
         Command::Run {
             file,
             card,
@@ -127,7 +170,7 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
                 png,
                 json,
             };
-            run::run(&file, &options, out)
+            run::run(&file, &options, &limits, out)
         }
     }
 }
@@ -149,19 +192,47 @@ pub fn main() -> i32 {
     };
     let code = main_with(std::env::args_os().collect(), &mut out);
     use std::io::Write as _;
-    let _ = std::io::stdout().write_all(out.stdout.as_bytes());
+    // Standard output may be a file on a full disk: a failed write is an error.
+    let written = std::io::stdout()
+        .write_all(out.stdout.as_bytes())
+        .and_then(|()| std::io::stdout().flush());
     let _ = std::io::stderr().write_all(out.stderr.as_bytes());
-    code
+    match written {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            eprintln!("error: cannot write the standard output: {e}");
+            EXIT_USAGE
+        }
+        _ => code,
+    }
 }
 
-/// A script file's text; not UTF-8 is read lossily (lang then reports the
+/// The name diagnostics show for a script path (`-` is standard input).
+pub(crate) fn display_name(path: &Path) -> String {
+    if is_stdin(path) {
+        "<stdin>".into()
+    } else {
+        path.display().to_string()
+    }
+}
+
+fn is_stdin(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// A script's text; not UTF-8 is read lossily (lang then reports the
 /// replacement characters), unreadable is a usage error.
 pub(crate) fn read_source(path: &Path, out: &mut Output) -> Option<String> {
-    match std::fs::read(path) {
+    let bytes = if is_stdin(path) {
+        let mut b = Vec::new();
+        std::io::Read::read_to_end(&mut std::io::stdin(), &mut b).map(|_| b)
+    } else {
+        std::fs::read(path)
+    };
+    match bytes {
         Ok(bytes) => Some(String::from_utf8_lossy(&bytes).into_owned()),
         Err(e) => {
             out.stderr
-                .push_str(&format!("error: cannot read {}: {e}\n", path.display()));
+                .push_str(&format!("error: cannot read {}: {e}\n", display_name(path)));
             None
         }
     }
@@ -170,7 +241,7 @@ pub(crate) fn read_source(path: &Path, out: &mut Output) -> Option<String> {
 pub(crate) fn render(diags: &[Diagnostic], path: &Path, source: &str, out: &mut Output) {
     out.stderr.push_str(&pmo_lang::render::render(
         diags,
-        &path.display().to_string(),
+        &display_name(path),
         source,
         out.color,
     ));
@@ -179,12 +250,13 @@ pub(crate) fn render(diags: &[Diagnostic], path: &Path, source: &str, out: &mut 
 /// Compiles `path`, rendering warnings and errors; `None` when it failed (exit code set).
 pub(crate) fn compile_file(
     path: &Path,
+    limits: &Limits,
     out: &mut Output,
 ) -> Result<(String, crate::compile::CompileOutput), i32> {
     let source = read_source(path, out).ok_or(EXIT_USAGE)?;
     let options = crate::compile::CompileOptions {
         source_hash: Some(crate::compile::source_hash(&source)),
-        ..Default::default()
+        limits: Some(*limits),
     };
     match crate::compile::compile(&source, &options) {
         Ok(c) => {

@@ -9,9 +9,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64};
 
-use super::{EXIT_USAGE, Output, compile_file, progress};
+use super::{EXIT_USAGE, Output, compile_file, display_name, files, progress};
 use crate::compile::Summary;
 use crate::driver::Pcl832Config;
+use crate::engine::Limits;
 use crate::exec::{self, ExecOptions, ExecutionReport, Pacing};
 use crate::plots::{self, PlotOptions, RunTrace};
 use crate::sim::SimParams;
@@ -43,8 +44,8 @@ pub struct RunOptions {
     pub json: bool,
 }
 
-pub fn run(path: &Path, options: &RunOptions, out: &mut Output) -> i32 {
-    let (_, compiled) = match compile_file(path, out) {
+pub fn run(path: &Path, options: &RunOptions, limits: &Limits, out: &mut Output) -> i32 {
+    let (_, compiled) = match compile_file(path, limits, out) {
         Ok(c) => c,
         Err(code) => return code,
     };
@@ -78,7 +79,7 @@ pub fn run(path: &Path, options: &RunOptions, out: &mut Output) -> i32 {
         out.stdout.push('\n');
     } else {
         out.stdout
-            .push_str(&format!("{}: compiled\n", path.display()));
+            .push_str(&format!("{}: compiled\n", display_name(path)));
         out.stdout.push_str(&summary.to_text());
         out.stdout
             .push_str(&execution_text(&report, options.target));
@@ -97,7 +98,11 @@ pub fn run(path: &Path, options: &RunOptions, out: &mut Output) -> i32 {
         out.stderr
             .push_str(&format!("error: the plots could not be written: {e}\n"));
     }
-    if report.completed() { 0 } else { EXIT_FAULT }
+    match (report.completed(), plot_files.is_ok()) {
+        (false, _) => EXIT_FAULT,
+        (true, false) => EXIT_USAGE,
+        (true, true) => 0,
+    }
 }
 
 fn execute(
@@ -178,12 +183,14 @@ fn execution_text(report: &ExecutionReport, target: Target) -> String {
     s
 }
 
+/// Draws the plots into a staging folder beside the plot folder and moves
+/// them in only when all are written: a failure leaves no half-written file.
 fn write_plots(
     script: &Path,
     program: &PulseProgram,
     report: &ExecutionReport,
     options: &RunOptions,
-) -> Result<Vec<PathBuf>, plots::PlotError> {
+) -> Result<Vec<PathBuf>, String> {
     let dir = options
         .plots
         .clone()
@@ -196,17 +203,26 @@ fn write_plots(
         actual_q: Some(&report.traces.joint_angles),
         following_error: Some(&report.traces.error),
     };
+    let staging = files::Staging::beside(&dir)
+        .map_err(|e| format!("cannot write plots beside {}: {e}", dir.display()))?;
     let opts = PlotOptions {
-        dir,
+        dir: staging.path.clone(),
         png: options.png,
         title,
     };
     // The runtime has no DH override yet, so the plan used Table 1.
-    plots::write_plots(program, &Puma560::default(), &trace, &opts)
+    let drawn = plots::write_plots(program, &Puma560::default(), &trace, &opts)
+        .map_err(|e: plots::PlotError| e.to_string())?;
+    staging
+        .publish(&drawn, &dir)
+        .map_err(|e| format!("cannot write plots to {}: {e}", dir.display()))
 }
 
-/// `examples/fig3.pmo` → `examples/fig3-plots/`.
+/// `examples/fig3.pmo` → `examples/fig3-plots/`; standard input → `stdin-plots/`.
 fn default_plot_dir(script: &Path) -> PathBuf {
+    if script.as_os_str() == "-" {
+        return PathBuf::from("stdin-plots");
+    }
     let stem = script
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())

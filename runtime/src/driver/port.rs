@@ -66,7 +66,7 @@ impl DevPort {
             Err(e) if e.kind() == io::ErrorKind::NotFound => Err(CardError::NotPermitted {
                 what: format!("{path} does not exist"),
                 hint: "the PCL-832 driver needs Linux's /dev/port (x86, kernel with CONFIG_DEVPORT); \
-                       use the simulator (`--sim`) elsewhere"
+                       use the simulator elsewhere (`pmo run` without `--card`, or `--card sim`)"
                     .into(),
             }),
             Err(e) if e.kind() == io::ErrorKind::PermissionDenied => Err(CardError::NotPermitted {

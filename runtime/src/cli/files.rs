@@ -1,0 +1,92 @@
+//! Writing outputs without losing data: a file is written beside its target
+//! under a temporary name and renamed over it only once complete, so a
+//! failed write (disk full, file size limit) leaves the old file whole and no
+//! half-written one; and no output may replace the script it came from.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+/// A name beside `target` no other process of pmo uses at the same time.
+fn temporary_beside(target: &Path) -> PathBuf {
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "pmo".into());
+    target.with_file_name(format!(".{name}.pmo-{}.tmp", std::process::id()))
+}
+
+/// The file a write to `path` lands in: a symbolic link's target.
+fn resolved(path: &Path) -> PathBuf {
+    fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
+}
+
+/// Writes `bytes` to `path` atomically (temporary file + rename).
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let target = resolved(path);
+    let tmp = temporary_beside(&target);
+    let written = (|| {
+        let mut f: File = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        fs::rename(&tmp, &target)
+    })();
+    if written.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    written
+}
+
+/// Whether `a` and `b` name the same existing file (through links, other
+/// spellings or hard links).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (fs::metadata(a), fs::metadata(b)) {
+        (Ok(ma), Ok(mb)) => {
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::MetadataExt;
+                ma.dev() == mb.dev() && ma.ino() == mb.ino()
+            }
+            #[cfg(not(unix))]
+            {
+                let _ = (ma, mb);
+                resolved(a) == resolved(b)
+            }
+        }
+        _ => false,
+    }
+}
+
+/// A folder beside `dir` to write a set of files into before they are moved
+/// to `dir` ([`Staging::publish`]); removed with what it holds if dropped.
+pub struct Staging {
+    pub path: PathBuf,
+}
+
+impl Staging {
+    pub fn beside(dir: &Path) -> io::Result<Staging> {
+        let path = temporary_beside(dir);
+        let _ = fs::remove_dir_all(&path);
+        fs::create_dir_all(&path)?;
+        Ok(Staging { path })
+    }
+
+    /// Moves `files` (inside the staging folder) into `dir`, keeping their
+    /// names; returns their new paths.
+    pub fn publish(self, files: &[PathBuf], dir: &Path) -> io::Result<Vec<PathBuf>> {
+        fs::create_dir_all(dir)?;
+        files
+            .iter()
+            .map(|f| {
+                let to = dir.join(f.file_name().unwrap_or_default());
+                fs::rename(f, &to).map(|()| to)
+            })
+            .collect()
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.path);
+    }
+}
