@@ -19,20 +19,23 @@ use serde::{Deserialize, Serialize};
 /// Number of card axes.
 pub const AXES: usize = pmo_stdlib::program::AXES;
 
+// The card's limits are stdlib's (`pmo_stdlib::dda`), so the checks of a
+// script and the card's own checks cannot disagree.
+
 /// The PCL-832's DDA time base: period = divisor × this (public driver source), seconds.
-pub const DDA_TICK_S: f64 = 0.511875e-3;
+pub const DDA_TICK_S: f64 = pmo_stdlib::dda::PCL832_TICK;
 
 /// Largest pulse magnitude one axis accepts for one DDA cycle (12 bits).
-pub const MAX_PULSES_PER_CYCLE: u32 = 4095;
+pub const MAX_PULSES_PER_CYCLE: u32 = pmo_stdlib::dda::PCL832_MAX_PULSES;
 
 /// Largest gain the card takes (6 bits).
-pub const MAX_GAIN: u8 = 63;
+pub const MAX_GAIN: u8 = pmo_stdlib::dda::PCL832_MAX_GAIN;
 
 /// The error counter is 12-bit two's complement: it holds −2048..=2047; beyond ±2047 it overflows.
 pub const ERROR_COUNTER_LIMIT: i32 = 2047;
 
 /// Largest DDA divisor the public driver accepts (2000 ms / tick).
-pub const MAX_DIVISOR: u16 = 3907;
+pub const MAX_DIVISOR: u16 = pmo_stdlib::dda::PCL832_MAX_DIVISOR as u16;
 
 /// State of one axis as the card reports it.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]

@@ -26,6 +26,10 @@ pub struct CompileOutput {
     pub warnings: Vec<Diagnostic>,
     /// The simulator's parameters with the card block's overrides.
     pub sim: crate::sim::SimParams,
+    /// The card's I/O base address the script set (`base`), checked.
+    pub base: u16,
+    /// Pulses an axis may end from its target (`position_tolerance`).
+    pub position_tolerance: u32,
 }
 
 /// Compiles `source` with a fresh engine (see [`compile_with`] to reuse one).
@@ -46,7 +50,10 @@ pub fn compile_with(
     let mut session = Session::new(&engine);
     let out = session.run(source)?;
     let whole = pmo_lang::Span::new(0, source.len().min(1));
-    let sim = session.state().lock().sim.clone();
+    let (sim, base, position_tolerance) = {
+        let s = session.state().lock();
+        (s.sim.clone(), s.base, s.position_tolerance)
+    };
     let mut program = session.finish().map_err(|e| {
         vec![diagnostics::from_script_error(
             &e,
@@ -59,6 +66,8 @@ pub fn compile_with(
         program,
         warnings: out.warnings,
         sim,
+        base,
+        position_tolerance,
     })
 }
 

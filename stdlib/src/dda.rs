@@ -6,12 +6,37 @@ use crate::profile::Timing;
 use crate::pulses::PulseError;
 use serde::Serialize;
 
+// The PCL-832's limits, the one place they are written: what `pmo check`
+// accepts is what the driver, the simulator and the executor accept.
+
 /// The PCL-832's DDA time base: the cycle is a whole number of these.
 pub const PCL832_TICK: f64 = 0.511875e-3;
 /// Largest pulse magnitude the PCL-832 takes in one cycle (12 bits).
 pub const PCL832_MAX_PULSES: u32 = 4095;
-/// The DDA time register is one word.
-const MAX_DIVISOR: u32 = u16::MAX as u32;
+/// Largest DDA time word the public driver accepts (2000 ms / tick); the
+/// register is a word, but longer cycles were never tried on the card.
+pub const PCL832_MAX_DIVISOR: u32 = 3907;
+/// Largest axis gain (6 bits).
+pub const PCL832_MAX_GAIN: u8 = 63;
+/// The card decodes 32 consecutive ports (+0x00–+0x1F).
+pub const PCL832_PORTS: u16 = 0x20;
+/// I/O base addresses the card's jumpers can select (ISA I/O space above
+/// the motherboard's ports), a multiple of [`PCL832_PORTS`].
+pub const PCL832_BASE_RANGE: std::ops::RangeInclusive<u16> = 0x100..=0x3E0;
+
+/// Whether `base` is an I/O base the card can have; otherwise the range, as text.
+pub fn check_pcl832_base(base: u16) -> Result<(), String> {
+    if PCL832_BASE_RANGE.contains(&base) && base % PCL832_PORTS == 0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "{:#x}–{:#x} in steps of {:#x}",
+            PCL832_BASE_RANGE.start(),
+            PCL832_BASE_RANGE.end(),
+            PCL832_PORTS
+        ))
+    }
+}
 
 /// The DDA period the card really runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -30,13 +55,13 @@ impl DdaClock {
             requested,
             tick,
             min: tick,
-            max: tick * f64::from(MAX_DIVISOR),
+            max: tick * f64::from(PCL832_MAX_DIVISOR),
         };
         if !(tick.is_finite() && tick > 0.0 && requested.is_finite() && requested > 0.0) {
             return Err(bad());
         }
         let ticks = (requested / tick).round();
-        if ticks < 1.0 || ticks > f64::from(MAX_DIVISOR) {
+        if ticks < 1.0 || ticks > f64::from(PCL832_MAX_DIVISOR) {
             return Err(bad());
         }
         let divisor = ticks as u32;
@@ -119,6 +144,9 @@ mod tests {
         assert!(DdaClock::new(PCL832_TICK, 0.0).is_err());
         assert!(DdaClock::new(PCL832_TICK, 0.1e-3).is_err());
         assert!(DdaClock::new(PCL832_TICK, 100.0).is_err());
+        // The driver's largest word is the largest `check` accepts.
+        assert!(DdaClock::new(PCL832_TICK, 3907.0 * PCL832_TICK).is_ok());
+        assert!(DdaClock::new(PCL832_TICK, 3908.0 * PCL832_TICK).is_err());
         assert!(DdaClock::new(PCL832_TICK, f64::NAN).is_err());
     }
 

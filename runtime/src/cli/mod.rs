@@ -97,9 +97,10 @@ pub enum Command {
         /// Where to execute.
         #[arg(long, value_enum, default_value_t = run::Target::Sim)]
         card: run::Target,
-        /// I/O base address of the real card (hexadecimal with 0x).
-        #[arg(long, default_value = "0x240", value_parser = parse_port)]
-        base: u16,
+        /// I/O base address of the real card (hexadecimal with 0x); default:
+        /// the script's `base` (0x240 if it sets none).
+        #[arg(long, value_parser = parse_port)]
+        base: Option<u16>,
         /// Folder for the plots (default: `<script>-plots/` next to the script).
         #[arg(long)]
         plots: Option<PathBuf>,
@@ -175,13 +176,16 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
     }
 }
 
-/// A port address as `0x240` or `576`.
+/// A port address as `0x240` or `576`, one the card can have.
 fn parse_port(text: &str) -> Result<u16, String> {
     let parsed = match text.strip_prefix("0x").or_else(|| text.strip_prefix("0X")) {
         Some(hex) => u16::from_str_radix(hex, 16),
         None => text.parse(),
     };
-    parsed.map_err(|_| format!("`{text}` is not a port address (e.g. 0x240)"))
+    let base = parsed.map_err(|_| format!("`{text}` is not a port address (e.g. 0x240)"))?;
+    pmo_stdlib::dda::check_pcl832_base(base)
+        .map_err(|range| format!("{base:#x} is not a PCL-832 base address ({range})"))?;
+    Ok(base)
 }
 
 /// The process entry: real arguments, real terminal.

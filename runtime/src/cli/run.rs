@@ -10,12 +10,11 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64};
 
 use super::{EXIT_USAGE, Output, compile_file, display_name, files, progress};
-use crate::compile::Summary;
+use crate::compile::{CompileOutput, Summary};
 use crate::driver::Pcl832Config;
 use crate::engine::Limits;
 use crate::exec::{self, ExecOptions, ExecutionReport, Pacing};
 use crate::plots::{self, PlotOptions, RunTrace};
-use crate::sim::SimParams;
 use pmo_stdlib::kinematics::Puma560;
 use pmo_stdlib::program::PulseProgram;
 
@@ -35,8 +34,8 @@ pub enum Target {
 #[derive(Debug, Clone)]
 pub struct RunOptions {
     pub target: Target,
-    /// I/O base of the real card.
-    pub base: u16,
+    /// I/O base of the real card; `None`: the script's.
+    pub base: Option<u16>,
     /// Folder for the plots; `None`: `<script>-plots/` next to the script.
     pub plots: Option<PathBuf>,
     pub no_plots: bool,
@@ -51,7 +50,8 @@ pub fn run(path: &Path, options: &RunOptions, limits: &Limits, out: &mut Output)
     };
     let program = &compiled.program;
     let summary = Summary::of(program);
-    let report = match execute(program, &compiled.sim, options) {
+    let base = options.base.unwrap_or(compiled.base);
+    let report = match execute(program, &compiled, base, options) {
         Ok(r) => r,
         Err(message) => {
             out.stderr.push_str(&format!("error: {message}\n"));
@@ -107,7 +107,8 @@ pub fn run(path: &Path, options: &RunOptions, limits: &Limits, out: &mut Output)
 
 fn execute(
     program: &PulseProgram,
-    sim: &SimParams,
+    compiled: &CompileOutput,
+    base: u16,
     options: &RunOptions,
 ) -> Result<ExecutionReport, String> {
     let progress = Arc::new(AtomicU64::new(0));
@@ -127,19 +128,21 @@ fn execute(
             let opts = ExecOptions {
                 interrupt: Some(interrupt),
                 progress: Some(progress),
+                position_tolerance: Some(compiled.position_tolerance),
                 ..ExecOptions::default()
             };
-            exec::simulate(program, sim.clone(), &opts).map_err(|e| e.to_string())
+            exec::simulate(program, compiled.sim.clone(), &opts).map_err(|e| e.to_string())
         }
         Target::Pcl832 => {
             let opts = ExecOptions {
                 pacing: Pacing::RealTime,
                 interrupt: Some(interrupt),
                 progress: Some(progress),
+                position_tolerance: Some(compiled.position_tolerance),
                 ..ExecOptions::default()
             };
             let config = Pcl832Config {
-                base: options.base,
+                base,
                 ..Pcl832Config::default()
             };
             exec::run_on_pcl832(program, config, &opts).map_err(|e| e.to_string())

@@ -62,6 +62,13 @@ pub struct Pcl832<P: PortIo> {
 impl Pcl832<DevPort> {
     /// The real card through `/dev/port` at `config.base`.
     pub fn open(config: Pcl832Config) -> Result<Self, CardError> {
+        // A base the card cannot have would put its registers on other devices' ports.
+        pmo_stdlib::dda::check_pcl832_base(config.base).map_err(|range| {
+            CardError::NotReady(format!(
+                "{:#x} is not a PCL-832 base address ({range})",
+                config.base
+            ))
+        })?;
         Ok(Pcl832::new(DevPort::open()?, config))
     }
 }

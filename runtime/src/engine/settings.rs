@@ -23,7 +23,7 @@ use super::state::{MotionState, StateHandle};
 
 pub const ROBOT_SETTINGS: &[&str] = &["plane_x", "elbow", "arm", "resolution", "home"];
 pub const JOINT_SETTINGS: &[&str] = &["vmax", "amax", "min", "max"];
-pub const CARD_SETTINGS: &[&str] = &["dda", "base", "max_pulses"];
+pub const CARD_SETTINGS: &[&str] = &["dda", "base", "max_pulses", "position_tolerance"];
 pub const DH_SETTINGS: &[&str] = &["a", "d", "alpha"];
 pub const AXIS_SETTINGS: &[&str] = &["joint", "gear", "encoder", "gain", "invert"];
 
@@ -207,20 +207,31 @@ fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(),
             s.card.requested_period = t;
             s.dda_id = Some(id);
         }
-        "base" => s.base = integer(v, "the card's base address", 0, 0xFFFF)? as u16,
+        "base" => {
+            let base = integer(v, "the card's base address", 0, 0xFFFF)? as u16;
+            pmo_stdlib::dda::check_pcl832_base(base).map_err(|range| {
+                out_of_range("the card's base address", &format!("{base:#x}"), &range)
+            })?;
+            s.base = base;
+        }
         // A lower cap than the card's own 12 bits, e.g. to keep a margin on a weak axis.
         "max_pulses" => {
             let max = integer(v, "max_pulses", 1, i64::from(PCL832_MAX_PULSES))?;
             s.card.max_pulses_per_cycle = max as u32;
         }
-        other if sim_settings::CARD.contains(&other) => {
-            sim_settings::set_card(&mut s.sim, other, v)?
+        // Checked after settling by the executor, below the counter's overflow.
+        "position_tolerance" => {
+            let limit = i64::from(crate::card::ERROR_COUNTER_LIMIT);
+            s.position_tolerance = integer(v, "position_tolerance", 0, limit)? as u32;
+        }
+        other if let Some(r) = sim_settings::find(sim_settings::CARD, other) => {
+            sim_settings::set_card(&mut s.sim, r, v)?
         }
         other => {
             let known: Vec<&str> = CARD_SETTINGS
                 .iter()
-                .chain(sim_settings::CARD)
                 .copied()
+                .chain(sim_settings::names(sim_settings::CARD))
                 .collect();
             return Err(unknown("card", other, &known));
         }
@@ -230,17 +241,22 @@ fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(),
 
 fn axis_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
     s.check_not_started("card")?;
-    if !(1..=3).contains(&n) {
-        return Err(out_of_range("the axis number", &n.to_string(), "1–3"));
+    let axes = pmo_stdlib::program::AXES;
+    if !(1..=axes as i64).contains(&n) {
+        return Err(out_of_range(
+            "the axis number",
+            &n.to_string(),
+            &format!("1–{axes}"),
+        ));
     }
-    if sim_settings::DRIVE.contains(&name) {
-        return sim_settings::set_drive(&mut s.sim, n as usize, name, v);
+    if let Some(r) = sim_settings::find(sim_settings::DRIVE, name) {
+        return sim_settings::set_drive(&mut s.sim, n as usize, r, v);
     }
     if !AXIS_SETTINGS.contains(&name) {
         let known: Vec<&str> = AXIS_SETTINGS
             .iter()
-            .chain(sim_settings::DRIVE)
             .copied()
+            .chain(sim_settings::names(sim_settings::DRIVE))
             .collect();
         return Err(unknown("axis", name, &known));
     }
@@ -296,7 +312,10 @@ fn axis_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), 
                 1 << 24,
             )? as u32
         }
-        "gain" => a.gain = integer(v, &format!("the gain of axis {n}"), 0, 63)? as u8,
+        "gain" => {
+            let max = i64::from(pmo_stdlib::dda::PCL832_MAX_GAIN);
+            a.gain = integer(v, &format!("the gain of axis {n}"), 0, max)? as u8
+        }
         "invert" => {
             let on = v
                 .as_bool()

@@ -28,6 +28,10 @@ use crate::card::{AXES, Card, CardError, MAX_DIVISOR, MAX_GAIN, MAX_PULSES_PER_C
 use crate::driver::port::sleep_until;
 use crate::sim::{SimCard, SimParams};
 
+/// Pulses an axis may end from its target after settling. A tuned servo ends
+/// at 0–2 pulses (fig3: 0); 20 pulses of joint 2 are about 1.5 mrad.
+pub const DEFAULT_POSITION_TOLERANCE: u32 = 20;
+
 /// How the executor keeps time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -50,6 +54,10 @@ pub struct ExecOptions {
     /// Cycles of zero pulses after the program, to let the servo settle. Default 40 (≈ 0.6 s at
     /// 14.844 ms).
     pub settle_cycles: u32,
+    /// After settling, an axis whose |error counter| is above this (pulses) ended off target:
+    /// a fault ([`FaultKind::OffTarget`]). `None`: not checked. Default
+    /// [`DEFAULT_POSITION_TOLERANCE`]; a script sets it with `position_tolerance N;`.
+    pub position_tolerance: Option<u32>,
     /// Record per-cycle traces (error counters, joint angles).
     pub record_traces: bool,
     /// Set to `true` from elsewhere (Ctrl-C handler, REPL) to stop at the next cycle.
@@ -66,6 +74,7 @@ impl Default for ExecOptions {
             pacing: Pacing::Fast,
             following_error_limit: Some(1500),
             settle_cycles: 40,
+            position_tolerance: Some(DEFAULT_POSITION_TOLERANCE),
             record_traces: true,
             interrupt: None,
             progress: None,
@@ -279,6 +288,20 @@ pub fn execute<C: Card>(
     if let Err(f) = result {
         faults.push(f);
     }
+    let off_target = faults.is_empty() && total > 0;
+    if off_target
+        && let Some(tolerance) = options.position_tolerance
+        && let Some(i) = (0..AXES).find(|&i| stats.last[i].unsigned_abs() > tolerance)
+    {
+        faults.push(Fault {
+            cycle: cycles_done.saturating_sub(1),
+            kind: FaultKind::OffTarget {
+                axis: i as u8 + 1,
+                error: stats.last[i],
+                tolerance,
+            },
+        });
+    }
 
     // Leave the card safe whatever happened.
     let mut safe = true;
@@ -324,10 +347,10 @@ pub fn execute<C: Card>(
         })
         .collect();
     Ok(ExecutionReport {
-        outcome: if faults.is_empty() {
-            Outcome::Completed
-        } else {
-            Outcome::Stopped
+        outcome: match faults.first().map(|f| &f.kind) {
+            None => Outcome::Completed,
+            Some(FaultKind::OffTarget { .. }) => Outcome::OffTarget,
+            Some(_) => Outcome::Stopped,
         },
         period_s: period,
         program_cycles: n_program,

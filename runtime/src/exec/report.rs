@@ -10,6 +10,9 @@ pub enum Outcome {
     Completed,
     /// Stopped early by the first fault in [`ExecutionReport::faults`].
     Stopped,
+    /// Every cycle ran, but an axis ended farther from its target than the
+    /// tolerance ([`FaultKind::OffTarget`]): the servo could not follow.
+    OffTarget,
 }
 
 /// Something that stopped (or would have stopped) the motion.
@@ -26,6 +29,12 @@ pub enum FaultKind {
     Interrupted,
     /// Any other card error (I/O, not ready…), with its message.
     Card { message: String },
+    /// After settling, the error counter of `axis` is above the position tolerance.
+    OffTarget {
+        axis: u8,
+        error: i32,
+        tolerance: u32,
+    },
 }
 
 /// A fault and the DDA cycle (0-based) in which it happened.
@@ -55,6 +64,14 @@ impl std::fmt::Display for Fault {
             ),
             FaultKind::Interrupted => write!(f, "cycle {c}: interrupted by the user"),
             FaultKind::Card { message } => write!(f, "cycle {c}: card error: {message}"),
+            FaultKind::OffTarget {
+                axis,
+                error,
+                tolerance,
+            } => write!(
+                f,
+                "cycle {c}: axis {axis} ended {error} pulses from its target after settling, more than the tolerance of {tolerance} (`position_tolerance`): the servo could not follow (check the drive settings: peak current, gains)"
+            ),
         }
     }
 }
@@ -139,6 +156,8 @@ impl ExecutionReport {
             (Outcome::Completed, _) => "ok".to_string(),
             (Outcome::Stopped, Some(f)) => format!("stopped: {f}"),
             (Outcome::Stopped, None) => "stopped".to_string(),
+            (Outcome::OffTarget, Some(f)) => format!("off target: {f}"),
+            (Outcome::OffTarget, None) => "off target".to_string(),
         };
         format!(
             "{head}  {:.2} s  {} cycles  max following error {} pulses",
