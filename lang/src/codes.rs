@@ -217,7 +217,7 @@ codes! {
         help "{3}";
     SPEED_NOT_POSITIVE = "E0707" "speed-not-positive" Error,
         "the path speed must be positive, found {0} at λ = {1}",
-        help "a move starts and ends at rest by itself; the speed function gives the cruising speed";
+        help "the speed function f(λ) must stay positive over the whole path (a move starts and ends at rest by itself; f gives the cruising speed)";
 
     // E08xx card and pulses (runtime)
     PULSES_OVER_MAX = "E0801" "pulses-over-max" Error,

@@ -9,7 +9,7 @@
 use pmo_lang::codes::{self, ErrorCode};
 use pmo_stdlib::error::{Located, MotionError};
 use pmo_stdlib::geometry::GeometryError;
-use pmo_stdlib::kinematics::KinematicsError;
+use pmo_stdlib::kinematics::{Arm, Elbow, ElbowSide, KinematicsError};
 use pmo_stdlib::profile::ProfileError;
 use pmo_stdlib::pulses::PulseError;
 use pmo_stdlib::units::UnitError;
@@ -169,14 +169,14 @@ impl ScriptError {
                     angle,
                     min,
                     max,
-                    ..
+                    other_configuration,
                 } => ScriptError::new(
                     &codes::JOINT_RANGE,
                     &[
                         &joint.to_string(),
                         &format!("{:.2}°", angle.to_degrees()),
                         &format!("{:.1}° to {:.1}°", min.to_degrees(), max.to_degrees()),
-                        &e.to_string(),
+                        &joint_range_help(&e.to_string(), *other_configuration),
                     ],
                 ),
                 KinematicsError::Singular { .. } => {
@@ -278,6 +278,27 @@ impl ScriptError {
             None => err.at(id),
         }
     }
+}
+
+/// E0602's help: how far out the joint is, and when the other configuration
+/// fits, the settings that choose it (the stdlib's text names it in the
+/// paper's ARM/ELBOW indicator words, which are not settings).
+fn joint_range_help(text: &str, other: Option<(Arm, Elbow)>) -> String {
+    let Some((arm, elbow)) = other else {
+        return text.to_string();
+    };
+    let head = text.split("; the ").next().unwrap_or(text);
+    let side = match ElbowSide::of(arm, elbow) {
+        ElbowSide::Up => "up",
+        ElbowSide::Down => "down",
+    };
+    let arm = match arm {
+        Arm::Left => "left",
+        Arm::Right => "right",
+    };
+    format!(
+        "{head}; the other configuration fits: write `elbow {side};` in the robot block (in space also `arm {arm};`)"
+    )
 }
 
 impl From<ScriptError> for Box<EvalAltResult> {
