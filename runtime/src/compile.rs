@@ -28,8 +28,6 @@ pub struct CompileOutput {
     pub sim: crate::sim::SimParams,
     /// The card's I/O base address the script set (`base`), checked.
     pub base: u16,
-    /// Pulses an axis may end from its target (`position_tolerance`).
-    pub position_tolerance: u32,
 }
 
 /// Compiles `source` with a fresh engine (see [`compile_with`] to reuse one).
@@ -50,9 +48,9 @@ pub fn compile_with(
     let mut session = Session::new(&engine);
     let out = session.run(source)?;
     let whole = pmo_lang::Span::new(0, source.len().min(1));
-    let (sim, base, position_tolerance) = {
+    let (sim, base) = {
         let s = session.state().lock();
-        (s.sim.clone(), s.base, s.position_tolerance)
+        (s.sim.clone(), s.base)
     };
     let mut program = session.finish().map_err(|e| {
         vec![diagnostics::from_script_error(
@@ -67,7 +65,6 @@ pub fn compile_with(
         warnings: out.warnings,
         sim,
         base,
-        position_tolerance,
     })
 }
 

@@ -107,6 +107,11 @@ pub enum Command {
         /// Do not write plots.
         #[arg(long)]
         no_plots: bool,
+        /// Pulses an axis may end from its target after the settling cycles
+        /// (0–2047); farther is a fault, exit 3.
+        #[arg(long, value_name = "PULSES", default_value_t = crate::exec::DEFAULT_POSITION_TOLERANCE,
+              value_parser = clap::value_parser!(u32).range(0..=2047))]
+        position_tolerance: u32,
         /// Also write PNG files beside the SVG plots.
         #[arg(long)]
         png: bool,
@@ -160,6 +165,7 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
             base,
             plots,
             no_plots,
+            position_tolerance,
             png,
             json,
         } => {
@@ -168,6 +174,7 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
                 base,
                 plots,
                 no_plots,
+                position_tolerance,
                 png,
                 json,
             };

@@ -39,6 +39,8 @@ pub struct RunOptions {
     /// Folder for the plots; `None`: `<script>-plots/` next to the script.
     pub plots: Option<PathBuf>,
     pub no_plots: bool,
+    /// Pulses an axis may end from its target after settling; more is a fault.
+    pub position_tolerance: u32,
     pub png: bool,
     pub json: bool,
 }
@@ -128,7 +130,7 @@ fn execute(
             let opts = ExecOptions {
                 interrupt: Some(interrupt),
                 progress: Some(progress),
-                position_tolerance: Some(compiled.position_tolerance),
+                position_tolerance: Some(options.position_tolerance),
                 ..ExecOptions::default()
             };
             exec::simulate(program, compiled.sim.clone(), &opts).map_err(|e| e.to_string())
@@ -138,7 +140,7 @@ fn execute(
                 pacing: Pacing::RealTime,
                 interrupt: Some(interrupt),
                 progress: Some(progress),
-                position_tolerance: Some(compiled.position_tolerance),
+                position_tolerance: Some(options.position_tolerance),
                 ..ExecOptions::default()
             };
             let config = Pcl832Config {

@@ -23,7 +23,7 @@ use super::state::{MotionState, StateHandle};
 
 pub const ROBOT_SETTINGS: &[&str] = &["plane_x", "elbow", "arm", "resolution", "home"];
 pub const JOINT_SETTINGS: &[&str] = &["vmax", "amax", "min", "max"];
-pub const CARD_SETTINGS: &[&str] = &["dda", "base", "max_pulses", "position_tolerance"];
+pub const CARD_SETTINGS: &[&str] = &["dda", "base", "max_pulses"];
 pub const DH_SETTINGS: &[&str] = &["a", "d", "alpha"];
 pub const AXIS_SETTINGS: &[&str] = &["joint", "gear", "encoder", "gain", "invert"];
 
@@ -218,11 +218,6 @@ fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(),
         "max_pulses" => {
             let max = integer(v, "max_pulses", 1, i64::from(PCL832_MAX_PULSES))?;
             s.card.max_pulses_per_cycle = max as u32;
-        }
-        // Checked after settling by the executor, below the counter's overflow.
-        "position_tolerance" => {
-            let limit = i64::from(crate::card::ERROR_COUNTER_LIMIT);
-            s.position_tolerance = integer(v, "position_tolerance", 0, limit)? as u32;
         }
         other if let Some(r) = sim_settings::find(sim_settings::CARD, other) => {
             sim_settings::set_card(&mut s.sim, r, v)?

@@ -29,8 +29,6 @@ pub struct MotionState {
     pub compiler: Option<MotionCompiler>,
     /// Simulator parameters the card block overrides (used by `pmo run`).
     pub sim: crate::sim::SimParams,
-    /// Pulses an axis may end from its target (`position_tolerance`, for the executor).
-    pub position_tolerance: u32,
 }
 
 impl Default for MotionState {
@@ -46,7 +44,6 @@ impl Default for MotionState {
             dda_id: None,
             compiler: None,
             sim: crate::sim::SimParams::default(),
-            position_tolerance: crate::exec::DEFAULT_POSITION_TOLERANCE,
         }
     }
 }
@@ -62,7 +59,6 @@ impl MotionState {
             dda_id: self.dda_id,
             compiler: None,
             sim: self.sim.clone(),
-            position_tolerance: self.position_tolerance,
         }
     }
 

@@ -56,7 +56,7 @@ pub struct ExecOptions {
     pub settle_cycles: u32,
     /// After settling, an axis whose |error counter| is above this (pulses) ended off target:
     /// a fault ([`FaultKind::OffTarget`]). `None`: not checked. Default
-    /// [`DEFAULT_POSITION_TOLERANCE`]; a script sets it with `position_tolerance N;`.
+    /// [`DEFAULT_POSITION_TOLERANCE`]; `pmo run --position-tolerance N` sets it.
     pub position_tolerance: Option<u32>,
     /// Record per-cycle traces (error counters, joint angles).
     pub record_traces: bool,

@@ -70,7 +70,7 @@ impl std::fmt::Display for Fault {
                 tolerance,
             } => write!(
                 f,
-                "cycle {c}: axis {axis} ended {error} pulses from its target after settling, more than the tolerance of {tolerance} (`position_tolerance`): the servo could not follow (check the drive settings: peak current, gains)"
+                "cycle {c}: axis {axis} ended {error} pulses from its target after settling, more than the tolerance of {tolerance} (`--position-tolerance`): the servo could not follow (check the drive settings: peak current, gains)"
             ),
         }
     }

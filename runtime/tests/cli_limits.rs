@@ -1,0 +1,168 @@
+//! Limits through the real `pmo` binary: the sandbox's flags and its memory
+//! budget (the binary counts its allocations), the card's limits agreeing
+//! between `check` and `run`, the simulator's settings' ranges, and a run
+//! that ends off target.
+
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn pmo(args: &[&str], script: &str) -> (i32, String, String) {
+    let dir = std::env::temp_dir().join(format!("pmo-limits-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let n = SCRIPTS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let file = dir.join(format!("s{n}.pmo"));
+    std::fs::write(&file, script).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_pmo"))
+        .args(&args[..1])
+        .arg(&file)
+        .args(&args[1..])
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+static SCRIPTS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+const AXES: &str = "axis 2 { joint 2; gear 107.36; encoder 800; gain 8; }
+    axis 3 { joint 3; gear 53.69; encoder 1000; gain 8; }";
+
+fn card(settings: &str) -> String {
+    format!("card pcl832 {{\n    {settings}\n    {AXES}\n}}\n")
+}
+
+#[test]
+fn the_sandbox_flags_set_the_budget() {
+    let (code, _, err) = pmo(
+        &["check", "--max-operations", "1000"],
+        "let n = 0; loop { n += 1; }",
+    );
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("E0902") && err.contains("more than 1000 operations"),
+        "{err}"
+    );
+    let t = Instant::now();
+    let (code, _, err) = pmo(
+        &["check", "--max-operations", "0", "--timeout", "0.5"],
+        "loop {}",
+    );
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("E0909") && err.contains("longer than 0.5 s"),
+        "{err}"
+    );
+    assert!(t.elapsed() < Duration::from_secs(10));
+    let (code, _, err) = pmo(&["check", "--timeout", "-1"], "");
+    assert_eq!(code, 2, "{err}");
+}
+
+#[test]
+fn memory_is_bounded_without_quadratic_walks() {
+    for script in [
+        "let a = [1]; loop { a += a; }",
+        "let s = \"ab\"; loop { s += s; }",
+        "let a = []; loop { a.push([1, 2, 3, 4, 5, 6, 7, 8]); }",
+    ] {
+        let (code, _, err) = pmo(
+            &["check", "--max-memory", "16", "--max-operations", "0"],
+            script,
+        );
+        assert_eq!(code, 1, "{script}");
+        assert!(
+            err.contains("E0908") && err.contains("16 MB"),
+            "{script}: {err}"
+        );
+    }
+    // 10⁵ pushes: linear now (it took 4 s when every push walked the array).
+    let t = Instant::now();
+    let (code, _, err) = pmo(
+        &["check"],
+        "let a = []; for i in 0..100000 { a.push(i); } let b = []; for i in 0..20000 { b.push([i, #{ x: [i] }]); }",
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(t.elapsed() < Duration::from_secs(10), "{:?}", t.elapsed());
+}
+
+#[test]
+fn what_check_accepts_the_card_runs() {
+    // 3907 ticks is the driver's largest DDA word: check and run both take it.
+    let longest = format!("{}wait 3 s;", card("dda 1999.896 ms;"));
+    let (code, _, err) = pmo(&["check"], &longest);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = pmo(&["run", "--no-plots"], &longest);
+    assert_eq!(code, 0, "{out}{err}");
+    for (setting, code_) in [
+        ("dda 2000.5 ms;", "E0805"),
+        ("dda 30 s;", "E0805"),
+        ("base 0xFFF0;", "E0805"),
+        ("base 0x250;", "E0805"),
+        ("base 0x10;", "E0805"),
+    ] {
+        let (code, _, err) = pmo(&["check"], &format!("{}wait 1 s;", card(setting)));
+        assert_eq!(code, 1, "{setting}");
+        assert!(err.contains(code_), "{setting}: {err}");
+    }
+    let (code, _, err) = pmo(&["run", "--base", "0xFFF0", "--no-plots"], "wait 1 s;");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("not a PCL-832 base address"), "{err}");
+}
+
+#[test]
+fn every_simulator_setting_has_a_range() {
+    for setting in [
+        "substep_hz 1e12 Hz;",
+        "substep_hz 1 Hz;",
+        "dynamics_every 0;",
+        "dynamics_every 2.5;",
+        "dac_bits 64;",
+        "dac_bits 0;",
+        "gain_divisor 1e300;",
+        "offset_codes 1e9;",
+        "fv_filter_s 1e-12 s;",
+        "fv_full_scale_hz 1e300 Hz;",
+        "friction_smoothing 0;",
+        "axis 2 { peak_current 0.001; }",
+        "axis 2 { bus_voltage 1e9; }",
+        "axis 3 { velocity_integral_s 0 s; }",
+        "axis 3 { armature_resistance -1; }",
+    ] {
+        let (code, _, err) = pmo(&["check"], &format!("{}wait 1 s;", card(setting)));
+        assert_eq!(code, 1, "{setting}: {err}");
+        assert!(
+            err.contains("E0309") || err.contains("E0906") || err.contains("E0805"),
+            "{setting}: {err}"
+        );
+        assert!(
+            !err.contains("invalid type") && !err.contains("overflow"),
+            "{setting}: {err}"
+        );
+    }
+}
+
+#[test]
+fn a_run_that_ends_off_target_is_a_fault() {
+    // Gain 0: the card drives nothing, the arm stays where it was.
+    let script = "card pcl832 {
+    axis 2 { joint 2; gear 107.36; encoder 800; gain 0; }
+    axis 3 { joint 3; gear 53.69; encoder 1000; gain 0; }
+}
+goto (433 mm, 440 mm);";
+    let (code, out, err) = pmo(&["run", "--no-plots"], script);
+    assert_eq!(code, 3, "{out}{err}");
+    assert!(
+        out.contains("off target") && out.contains("--position-tolerance"),
+        "{out}"
+    );
+    let (code, out, err) = pmo(
+        &["run", "--no-plots", "--position-tolerance", "2000"],
+        script,
+    );
+    assert_eq!(code, 0, "{out}{err}");
+    let (code, _, _) = pmo(&["run", "--position-tolerance", "5000"], script);
+    assert_eq!(code, 2);
+}
