@@ -66,6 +66,16 @@ fn scripts() -> Vec<(&'static str, String)> {
                 " } else { 0 }".repeat(200)
             ),
         ),
+        // The deepest stack the defaults allow: every call level inside an
+        // expression near the function expression depth limit.
+        (
+            "recursion inside deep expressions",
+            format!(
+                "fn f(n) {{ {}f(n + 1){} }} f(0);",
+                "1 + [".repeat(8),
+                "][0]".repeat(8)
+            ),
+        ),
         (
             "deep function nesting",
             format!(
@@ -81,6 +91,9 @@ fn assert_all_stop(stack: usize) {
     for (what, src) in scripts() {
         let code = first_code_on(stack, src);
         assert!(code.starts_with('E'), "{what}: {code}");
+        if what.contains("recursion") {
+            assert_eq!(code, "E0903", "{what}");
+        }
     }
 }
 
