@@ -26,7 +26,7 @@ pub const PCL832_BASE_RANGE: std::ops::RangeInclusive<u16> = 0x100..=0x3E0;
 
 /// Whether `base` is an I/O base the card can have; otherwise the range, as text.
 pub fn check_pcl832_base(base: u16) -> Result<(), String> {
-    if PCL832_BASE_RANGE.contains(&base) && base % PCL832_PORTS == 0 {
+    if PCL832_BASE_RANGE.contains(&base) && base.is_multiple_of(PCL832_PORTS) {
         Ok(())
     } else {
         Err(format!(

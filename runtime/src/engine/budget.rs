@@ -114,7 +114,7 @@ impl Budget {
                 ));
             }
         }
-        if n % CLOCK_EVERY == 0
+        if n.is_multiple_of(CLOCK_EVERY)
             && let Some(t) = l.timeout
             && lock(&self.0.started).elapsed() > t
         {
