@@ -312,6 +312,15 @@ pub fn type_mismatch(what: &str, expected: &str, found: &str) -> ScriptError {
     ScriptError::new(&codes::TYPE_MISMATCH, &[what, expected, found])
 }
 
+/// A number as a message shows it: `1e308`, not 309 digits.
+pub fn number(x: f64) -> String {
+    if x != 0.0 && !(1e-6..1e15).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        x.to_string()
+    }
+}
+
 /// A card or setting value out of range (E0805).
 pub fn out_of_range(what: &str, value: &str, range: &str) -> ScriptError {
     ScriptError::new(&codes::CARD_VALUE_RANGE, &[what, value, range])

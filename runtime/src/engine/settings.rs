@@ -15,7 +15,7 @@ use rhai::{Dynamic, ImmutableString, Module, NativeCallContext};
 
 use pmo_lang::codes;
 
-use super::error::{Res, ScriptError, out_of_range, type_mismatch};
+use super::error::{Res, ScriptError, number, out_of_range, type_mismatch};
 use super::path::{ScriptPoint, short_type};
 use super::quantity::{as_quantity, expect};
 use super::sim_settings;
@@ -45,10 +45,10 @@ fn range(message: impl Into<String>) -> ScriptError {
 fn integer(v: &Dynamic, what: &str, lo: i64, hi: i64) -> Result<i64, ScriptError> {
     let x = expect(v, Dim::NONE, what)?;
     if x.fract() != 0.0 {
-        return Err(type_mismatch(what, "a whole number", &x.to_string()));
+        return Err(type_mismatch(what, "a whole number", &number(x)));
     }
     if x < lo as f64 || x > hi as f64 {
-        return Err(out_of_range(what, &x.to_string(), &format!("{lo}–{hi}")));
+        return Err(out_of_range(what, &number(x), &format!("{lo}–{hi}")));
     }
     Ok(x as i64)
 }
@@ -392,7 +392,7 @@ pub fn register(m: &mut Module) {
      -> Res<()> {
         let num = as_quantity(&n)
             .filter(|q| q.dim == Dim::NONE && q.value.fract() == 0.0)
-            .map(|q| q.value as i64);
+            .map(|q| q.value);
         let n = num.ok_or_else(|| {
             type_mismatch(
                 "an axis number",
@@ -401,6 +401,14 @@ pub fn register(m: &mut Module) {
             )
             .at(id)
         })?;
-        Ok(StateHandle::with(&ctx, |s| axis_set(s, n, &name, &v)).map_err(|e| e.at(id))?)
+        let axes = pmo_stdlib::program::AXES as f64;
+        if !(1.0..=axes).contains(&n) {
+            return Err(
+                out_of_range("the axis number", &number(n), &format!("1–{axes}"))
+                    .at(id)
+                    .into(),
+            );
+        }
+        Ok(StateHandle::with(&ctx, |s| axis_set(s, n as i64, &name, &v)).map_err(|e| e.at(id))?)
     });
 }

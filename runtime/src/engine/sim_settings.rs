@@ -14,7 +14,7 @@ use pmo_stdlib::units::Dim;
 use rhai::Dynamic;
 use serde_json::Value;
 
-use super::error::{ScriptError, type_mismatch};
+use super::error::{ScriptError, number, type_mismatch};
 use super::quantity::expect;
 use crate::sim::SimParams;
 use pmo_lang::codes;
@@ -98,7 +98,7 @@ fn si_value(r: &Range, v: &Dynamic) -> Result<f64, ScriptError> {
     let what = format!("the simulator's {name}");
     let x = expect(v, dim, &what)?;
     if r.whole && x.fract() != 0.0 {
-        return Err(type_mismatch(&what, "a whole number", &x.to_string()));
+        return Err(type_mismatch(&what, "a whole number", &number(x)));
     }
     if !(x >= r.min && x <= r.max) {
         let unit = if r.unit.is_empty() {
@@ -110,7 +110,9 @@ fn si_value(r: &Range, v: &Dynamic) -> Result<f64, ScriptError> {
             &codes::SETTING_OUT_OF_RANGE,
             format!(
                 "the simulator's {name} must be from {} to {}{unit}, found {}",
-                r.min, r.max, x
+                number(r.min),
+                number(r.max),
+                number(x)
             ),
         )
         .help("the defaults and what each setting models are in runtime/src/sim/params.rs"));
