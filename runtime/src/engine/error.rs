@@ -297,7 +297,7 @@ fn joint_range_help(text: &str, other: Option<(Arm, Elbow)>) -> String {
         Arm::Right => "right",
     };
     format!(
-        "{head}; the other configuration fits: write `elbow {side};` in the robot block (in space also `arm {arm};`)"
+        "{head}; the other configuration fits: write `elbow {side};` in the robot block (and, in space mode, `arm {arm};`)"
     )
 }
 
