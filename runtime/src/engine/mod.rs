@@ -130,7 +130,11 @@ impl PmoEngine {
         &self.modules.api
     }
 
-    /// A Rhai engine acting on `state`, its budget started now.
+    /// A Rhai engine acting on `state`, with one budget for its whole life
+    /// started now (a [`crate::session::Session`] refills its budget at every
+    /// run; an embedder evaluating repeatedly uses [`Self::instance_with`] and
+    /// [`Budget::restart`]). The caller's stack must hold Rhai's depth limits
+    /// (a session runs on its own).
     pub fn instance(&self, state: StateHandle) -> Engine {
         self.instance_with(state, &Budget::new(self.limits))
     }
