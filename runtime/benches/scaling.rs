@@ -37,7 +37,16 @@ goto p.start;
 move p cruise;"
             ),
         ),
-        ("wait seconds", format!("{HEADER}wait {n} s;")),
+        // 10⁶ s of wait still allocates per cycle (5.5 GB) until programs
+        // store constant stretches as runs: not run at that size.
+        (
+            "wait seconds",
+            if n < 1_000_000 {
+                format!("{HEADER}wait {n} s;")
+            } else {
+                String::new()
+            },
+        ),
     ]
 }
 
@@ -94,7 +103,9 @@ fn main() {
     for exp in 3..=6 {
         let n = 10u64.pow(exp);
         for (case, source) in scripts(n) {
-            if !filter.is_empty() && !filter.iter().any(|f| case.contains(f.as_str())) {
+            if source.is_empty()
+                || !filter.is_empty() && !filter.iter().any(|f| case.contains(f.as_str()))
+            {
                 continue;
             }
             match measure(&source, Duration::from_secs(120)) {
