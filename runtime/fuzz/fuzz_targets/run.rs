@@ -2,7 +2,8 @@
 //! for short programs, execute on the simulator with the script's card and
 //! simulator settings. Any panic is a bug; a run may fault (that is a result).
 //!
-//! cd runtime/fuzz && cargo +nightly fuzz run run -- -max_total_time=600
+//! cd runtime/fuzz && cargo +nightly fuzz run run corpus/run seeds/run -- -max_total_time=600
+//! (seeds/run: the examples and a few adversarial scripts, committed).
 
 #![no_main]
 
