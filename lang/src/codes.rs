@@ -223,7 +223,7 @@ codes! {
         help "{3}";
     SPEED_NOT_POSITIVE = "E0707" "speed-not-positive" Error,
         "the path speed must be positive, found {0} at λ = {1}",
-        help "a move starts and ends at rest by itself; the speed function gives the cruising speed";
+        help "the speed function f(λ) must stay positive over the whole path (a move starts and ends at rest by itself; f gives the cruising speed)";
     PROGRAM_TOO_LONG = "E0708" "program-too-long" Error,
         "the program would run {0} DDA cycles ({1}), more than the limit of {2}",
         help "a program lasts at most {3} at this DDA period: shorten the wait, speed up the move, or split the work into several programs";
@@ -276,6 +276,12 @@ codes! {
     NOT_PERMITTED = "E0907" "not-permitted" Error,
         "{0} is not permitted in this sandbox",
         help "the embedder must grant it";
+    MEMORY_LIMIT = "E0908" "memory-limit" Error,
+        "the script holds more than {0} of memory",
+        help "look for data that grows without end (an array pushed to in a loop); `--max-memory MB` raises the limit";
+    TIME_LIMIT = "E0909" "time-limit" Error,
+        "the script ran longer than {0}",
+        help "look for a loop that never ends or a heavy speed law; `--timeout SECONDS` raises the limit";
     INTERNAL = "E0999" "internal" Error,
         "internal error: {0}",
         help "this is a bug in pmo; please report it with the script that caused it";

@@ -9,12 +9,12 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64};
 
-use super::{EXIT_USAGE, Output, compile_file, progress};
-use crate::compile::Summary;
+use super::{EXIT_USAGE, Output, compile_file, display_name, files, progress};
+use crate::compile::{CompileOutput, Summary};
 use crate::driver::Pcl832Config;
+use crate::engine::Limits;
 use crate::exec::{self, ExecOptions, ExecutionReport, Pacing};
 use crate::plots::{self, PlotOptions, RunTrace};
-use crate::sim::SimParams;
 use pmo_stdlib::program::PulseProgram;
 
 /// Exit code: the program compiled but its execution stopped on a fault.
@@ -33,23 +33,26 @@ pub enum Target {
 #[derive(Debug, Clone)]
 pub struct RunOptions {
     pub target: Target,
-    /// I/O base of the real card.
-    pub base: u16,
+    /// I/O base of the real card; `None`: the script's.
+    pub base: Option<u16>,
     /// Folder for the plots; `None`: `<script>-plots/` next to the script.
     pub plots: Option<PathBuf>,
     pub no_plots: bool,
+    /// Pulses an axis may end from its target after settling; more is a fault.
+    pub position_tolerance: u32,
     pub png: bool,
     pub json: bool,
 }
 
-pub fn run(path: &Path, options: &RunOptions, out: &mut Output) -> i32 {
-    let (_, compiled) = match compile_file(path, out) {
+pub fn run(path: &Path, options: &RunOptions, limits: &Limits, out: &mut Output) -> i32 {
+    let (_, compiled) = match compile_file(path, limits, out) {
         Ok(c) => c,
         Err(code) => return code,
     };
     let program = &compiled.program;
     let summary = Summary::of(program);
-    let report = match execute(program, &compiled.sim, options) {
+    let base = options.base.unwrap_or(compiled.base);
+    let report = match execute(program, &compiled, base, options) {
         Ok(r) => r,
         Err(message) => {
             out.stderr.push_str(&format!("error: {message}\n"));
@@ -77,7 +80,7 @@ pub fn run(path: &Path, options: &RunOptions, out: &mut Output) -> i32 {
         out.stdout.push('\n');
     } else {
         out.stdout
-            .push_str(&format!("{}: compiled\n", path.display()));
+            .push_str(&format!("{}: compiled\n", display_name(path)));
         out.stdout.push_str(&summary.to_text());
         out.stdout
             .push_str(&execution_text(&report, options.target));
@@ -96,12 +99,17 @@ pub fn run(path: &Path, options: &RunOptions, out: &mut Output) -> i32 {
         out.stderr
             .push_str(&format!("error: the plots could not be written: {e}\n"));
     }
-    if report.completed() { 0 } else { EXIT_FAULT }
+    match (report.completed(), plot_files.is_ok()) {
+        (false, _) => EXIT_FAULT,
+        (true, false) => EXIT_USAGE,
+        (true, true) => 0,
+    }
 }
 
 fn execute(
     program: &PulseProgram,
-    sim: &SimParams,
+    compiled: &CompileOutput,
+    base: u16,
     options: &RunOptions,
 ) -> Result<ExecutionReport, String> {
     let progress = Arc::new(AtomicU64::new(0));
@@ -121,19 +129,21 @@ fn execute(
             let opts = ExecOptions {
                 interrupt: Some(interrupt),
                 progress: Some(progress),
+                position_tolerance: Some(options.position_tolerance),
                 ..ExecOptions::default()
             };
-            exec::simulate(program, sim.clone(), &opts).map_err(|e| e.to_string())
+            exec::simulate(program, compiled.sim.clone(), &opts).map_err(|e| e.to_string())
         }
         Target::Pcl832 => {
             let opts = ExecOptions {
                 pacing: Pacing::RealTime,
                 interrupt: Some(interrupt),
                 progress: Some(progress),
+                position_tolerance: Some(options.position_tolerance),
                 ..ExecOptions::default()
             };
             let config = Pcl832Config {
-                base: options.base,
+                base,
                 ..Pcl832Config::default()
             };
             exec::run_on_pcl832(program, config, &opts).map_err(|e| e.to_string())
@@ -177,12 +187,14 @@ fn execution_text(report: &ExecutionReport, target: Target) -> String {
     s
 }
 
+/// Draws the plots into a staging folder beside the plot folder and moves
+/// them in only when all are written: a failure leaves no half-written file.
 fn write_plots(
     script: &Path,
     program: &PulseProgram,
     report: &ExecutionReport,
     options: &RunOptions,
-) -> Result<Vec<PathBuf>, plots::PlotError> {
+) -> Result<Vec<PathBuf>, String> {
     let dir = options
         .plots
         .clone()
@@ -195,16 +207,25 @@ fn write_plots(
         actual_q: Some(&report.traces.joint_angles),
         following_error: Some(&report.traces.error),
     };
+    let staging = files::Staging::beside(&dir)
+        .map_err(|e| format!("cannot write plots beside {}: {e}", dir.display()))?;
     let opts = PlotOptions {
-        dir,
+        dir: staging.path.clone(),
         png: options.png,
         title,
     };
-    plots::write_plots(program, &trace, &opts)
+    let drawn = plots::write_plots(program, &trace, &opts)
+        .map_err(|e: plots::PlotError| e.to_string())?;
+    staging
+        .publish(&drawn, &dir)
+        .map_err(|e| format!("cannot write plots to {}: {e}", dir.display()))
 }
 
-/// `examples/fig3.pmo` → `examples/fig3-plots/`.
+/// `examples/fig3.pmo` → `examples/fig3-plots/`; standard input → `stdin-plots/`.
 fn default_plot_dir(script: &Path) -> PathBuf {
+    if script.as_os_str() == "-" {
+        return PathBuf::from("stdin-plots");
+    }
     let stem = script
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())

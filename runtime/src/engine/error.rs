@@ -9,7 +9,7 @@
 use pmo_lang::codes::{self, ErrorCode};
 use pmo_stdlib::error::{Located, MotionError};
 use pmo_stdlib::geometry::GeometryError;
-use pmo_stdlib::kinematics::KinematicsError;
+use pmo_stdlib::kinematics::{Arm, Elbow, ElbowSide, KinematicsError};
 use pmo_stdlib::profile::ProfileError;
 use pmo_stdlib::pulses::PulseError;
 use pmo_stdlib::units::UnitError;
@@ -126,6 +126,8 @@ impl ScriptError {
         match err {
             EvalAltResult::ErrorRuntime(value, _) => value.clone().try_cast::<ScriptError>(),
             EvalAltResult::ErrorInFunctionCall(_, _, inner, _) => Self::from_rhai(inner),
+            // The budget stops a script with its error as the token.
+            EvalAltResult::ErrorTerminated(value, _) => value.clone().try_cast::<ScriptError>(),
             _ => None,
         }
     }
@@ -193,14 +195,14 @@ impl ScriptError {
                     angle,
                     min,
                     max,
-                    ..
+                    other_configuration,
                 } => ScriptError::new(
                     &codes::JOINT_RANGE,
                     &[
                         &joint.to_string(),
                         &format!("{:.2}°", angle.to_degrees()),
                         &format!("{:.1}° to {:.1}°", min.to_degrees(), max.to_degrees()),
-                        &e.to_string(),
+                        &joint_range_help(&e.to_string(), *other_configuration),
                     ],
                 ),
                 KinematicsError::Singular { .. } => {
@@ -258,6 +260,13 @@ impl ScriptError {
                         &duration(*seconds),
                         &format!("{} cycles", grouped(*limit)),
                         &duration(*limit as f64 * period),
+                    ],
+                ),
+                ProfileError::LimitNotKept { .. } => ScriptError::new(
+                    &codes::INFEASIBLE_PROFILE,
+                    &[
+                        &e.to_string(),
+                        "move the path away from where the joints turn fastest, or lower the limits' demands there",
                     ],
                 ),
                 ProfileError::Stuck { .. } => ScriptError::new(
@@ -318,6 +327,27 @@ impl ScriptError {
     }
 }
 
+/// E0602's help: how far out the joint is, and when the other configuration
+/// fits, the settings that choose it (the stdlib's text names it in the
+/// paper's ARM/ELBOW indicator words, which are not settings).
+fn joint_range_help(text: &str, other: Option<(Arm, Elbow)>) -> String {
+    let Some((arm, elbow)) = other else {
+        return text.to_string();
+    };
+    let head = text.split("; the ").next().unwrap_or(text);
+    let side = match ElbowSide::of(arm, elbow) {
+        ElbowSide::Up => "up",
+        ElbowSide::Down => "down",
+    };
+    let arm = match arm {
+        Arm::Left => "left",
+        Arm::Right => "right",
+    };
+    format!(
+        "{head}; the other configuration fits: write `elbow {side};` in the robot block (and, in space mode, `arm {arm};`)"
+    )
+}
+
 impl From<ScriptError> for Box<EvalAltResult> {
     fn from(e: ScriptError) -> Self {
         e.into_rhai()
@@ -327,6 +357,15 @@ impl From<ScriptError> for Box<EvalAltResult> {
 /// `what` must be `expected`, found `found` (E0906).
 pub fn type_mismatch(what: &str, expected: &str, found: &str) -> ScriptError {
     ScriptError::new(&codes::TYPE_MISMATCH, &[what, expected, found])
+}
+
+/// A number as a message shows it: `1e308`, not 309 digits.
+pub fn number(x: f64) -> String {
+    if x != 0.0 && !(1e-6..1e15).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        x.to_string()
+    }
 }
 
 /// A card or setting value out of range (E0805).

@@ -15,7 +15,7 @@ use rhai::{Dynamic, ImmutableString, Module, NativeCallContext};
 
 use pmo_lang::codes;
 
-use super::error::{Res, ScriptError, out_of_range, type_mismatch};
+use super::error::{Res, ScriptError, number, out_of_range, type_mismatch};
 use super::path::{ScriptPoint, short_type};
 use super::quantity::{as_quantity, expect};
 use super::sim_settings;
@@ -45,10 +45,10 @@ fn range(message: impl Into<String>) -> ScriptError {
 fn integer(v: &Dynamic, what: &str, lo: i64, hi: i64) -> Result<i64, ScriptError> {
     let x = expect(v, Dim::NONE, what)?;
     if x.fract() != 0.0 {
-        return Err(type_mismatch(what, "a whole number", &x.to_string()));
+        return Err(type_mismatch(what, "a whole number", &number(x)));
     }
     if x < lo as f64 || x > hi as f64 {
-        return Err(out_of_range(what, &x.to_string(), &format!("{lo}–{hi}")));
+        return Err(out_of_range(what, &number(x), &format!("{lo}–{hi}")));
     }
     Ok(x as i64)
 }
@@ -207,20 +207,26 @@ fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(),
             s.card.requested_period = t;
             s.dda_id = Some(id);
         }
-        "base" => s.base = integer(v, "the card's base address", 0, 0xFFFF)? as u16,
+        "base" => {
+            let base = integer(v, "the card's base address", 0, 0xFFFF)? as u16;
+            pmo_stdlib::dda::check_pcl832_base(base).map_err(|range| {
+                out_of_range("the card's base address", &format!("{base:#x}"), &range)
+            })?;
+            s.base = base;
+        }
         // A lower cap than the card's own 12 bits, e.g. to keep a margin on a weak axis.
         "max_pulses" => {
             let max = integer(v, "max_pulses", 1, i64::from(PCL832_MAX_PULSES))?;
             s.card.max_pulses_per_cycle = max as u32;
         }
-        other if sim_settings::CARD.contains(&other) => {
-            sim_settings::set_card(&mut s.sim, other, v)?
+        other if let Some(r) = sim_settings::find(sim_settings::CARD, other) => {
+            sim_settings::set_card(&mut s.sim, r, v)?
         }
         other => {
             let known: Vec<&str> = CARD_SETTINGS
                 .iter()
-                .chain(sim_settings::CARD)
                 .copied()
+                .chain(sim_settings::names(sim_settings::CARD))
                 .collect();
             return Err(unknown("card", other, &known));
         }
@@ -230,17 +236,22 @@ fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(),
 
 fn axis_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
     s.check_not_started("card")?;
-    if !(1..=3).contains(&n) {
-        return Err(out_of_range("the axis number", &n.to_string(), "1–3"));
+    let axes = pmo_stdlib::program::AXES;
+    if !(1..=axes as i64).contains(&n) {
+        return Err(out_of_range(
+            "the axis number",
+            &n.to_string(),
+            &format!("1–{axes}"),
+        ));
     }
-    if sim_settings::DRIVE.contains(&name) {
-        return sim_settings::set_drive(&mut s.sim, n as usize, name, v);
+    if let Some(r) = sim_settings::find(sim_settings::DRIVE, name) {
+        return sim_settings::set_drive(&mut s.sim, n as usize, r, v);
     }
     if !AXIS_SETTINGS.contains(&name) {
         let known: Vec<&str> = AXIS_SETTINGS
             .iter()
-            .chain(sim_settings::DRIVE)
             .copied()
+            .chain(sim_settings::names(sim_settings::DRIVE))
             .collect();
         return Err(unknown("axis", name, &known));
     }
@@ -296,7 +307,10 @@ fn axis_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), 
                 1 << 24,
             )? as u32
         }
-        "gain" => a.gain = integer(v, &format!("the gain of axis {n}"), 0, 63)? as u8,
+        "gain" => {
+            let max = i64::from(pmo_stdlib::dda::PCL832_MAX_GAIN);
+            a.gain = integer(v, &format!("the gain of axis {n}"), 0, max)? as u8
+        }
         "invert" => {
             let on = v
                 .as_bool()
@@ -378,7 +392,7 @@ pub fn register(m: &mut Module) {
      -> Res<()> {
         let num = as_quantity(&n)
             .filter(|q| q.dim == Dim::NONE && q.value.fract() == 0.0)
-            .map(|q| q.value as i64);
+            .map(|q| q.value);
         let n = num.ok_or_else(|| {
             type_mismatch(
                 "an axis number",
@@ -387,6 +401,14 @@ pub fn register(m: &mut Module) {
             )
             .at(id)
         })?;
-        Ok(StateHandle::with(&ctx, |s| axis_set(s, n, &name, &v)).map_err(|e| e.at(id))?)
+        let axes = pmo_stdlib::program::AXES as f64;
+        if !(1.0..=axes).contains(&n) {
+            return Err(
+                out_of_range("the axis number", &number(n), &format!("1–{axes}"))
+                    .at(id)
+                    .into(),
+            );
+        }
+        Ok(StateHandle::with(&ctx, |s| axis_set(s, n as i64, &name, &v)).map_err(|e| e.at(id))?)
     });
 }
