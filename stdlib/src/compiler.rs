@@ -31,11 +31,11 @@ pub struct CardSetup {
     pub axes: Vec<AxisHeader>,
 }
 
-/// The most DDA cycles a program may have: 41 hours at 15 ms. Every move's
+/// The most DDA cycles a program may have: 16.5 hours at 15 ms. Every move's
 /// cycle count is checked against it before anything per cycle is allocated,
 /// so no duration a script asks for (a `wait 1e9 s`, a speed of 1e-9 mm/s, a
 /// tiny `vmax`) can exhaust memory.
-pub const MAX_CYCLES: u64 = 10_000_000;
+pub const MAX_CYCLES: u64 = 4_000_000;
 
 /// Distance between the robot's wrist centre and a path's start below which
 /// the move may begin there, metres.

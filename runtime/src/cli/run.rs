@@ -214,8 +214,8 @@ fn write_plots(
         png: options.png,
         title,
     };
-    let drawn = plots::write_plots(program, &trace, &opts)
-        .map_err(|e: plots::PlotError| e.to_string())?;
+    let drawn =
+        plots::write_plots(program, &trace, &opts).map_err(|e: plots::PlotError| e.to_string())?;
     staging
         .publish(&drawn, &dir)
         .map_err(|e| format!("cannot write plots to {}: {e}", dir.display()))
