@@ -15,8 +15,7 @@ use pmo_stdlib::dynamics::Puma560Dynamics;
 use pmo_stdlib::geometry::{ArcSpec, Path, PathBuilder, Point, Turn};
 use pmo_stdlib::joint_path::{self, JointPath};
 use pmo_stdlib::profile::{self, Profile};
-use pmo_stdlib::program::AxisHeader;
-use pmo_stdlib::reference::{fig3_path, paper_card, planar_mm};
+use pmo_stdlib::reference::{fig3_path, paper_card, planar_mm, space_card};
 use pmo_stdlib::robot::{Choice, MotionLimits, Robot, Workspace};
 
 /// (name, path, in space) of every compared path.
@@ -110,18 +109,7 @@ fn robot(step: f64, space: bool) -> Robot {
 
 /// The duration of the move the compiler makes along `path`, seconds.
 fn compiled_duration(robot: &Robot, path: &Path, space: bool) -> f64 {
-    let mut card = paper_card();
-    if space {
-        let axis1 = AxisHeader {
-            axis: 1,
-            joint: 1,
-            gear: 62.61,
-            encoder: 1000,
-            sign: 1,
-            gain: 8,
-        };
-        card.axes.insert(0, axis1);
-    }
+    let card = if space { space_card() } else { paper_card() };
     let mut c = MotionCompiler::new(robot.clone(), card).expect("the paper's card");
     c.goto_point(&path.start()).expect("reachable start");
     let m = c.move_path(path, Profile::TimeOptimal).expect("plannable");

@@ -56,3 +56,19 @@ pub fn paper_card() -> CardSetup {
         axes: vec![axis(2, 107.36, 800), axis(3, 53.69, 1000)],
     }
 }
+
+/// The paper's card with joint 1 on axis 1 too, for motion in space
+/// (examples/space.pmo's axis 1).
+pub fn space_card() -> CardSetup {
+    let mut card = paper_card();
+    let axis1 = AxisHeader {
+        axis: 1,
+        joint: 1,
+        gear: 62.61,
+        encoder: 1000,
+        sign: 1,
+        gain: 8,
+    };
+    card.axes.insert(0, axis1);
+    card
+}

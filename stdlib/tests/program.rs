@@ -8,7 +8,7 @@ use pmo_stdlib::compiler::MotionCompiler;
 use pmo_stdlib::geometry::{ArcSpec, Path, PathBuilder, Turn};
 use pmo_stdlib::profile::{ConstantSpeed, EnergyLevel, Profile};
 use pmo_stdlib::program::{MoveRecord, ProfileKind, PulseProgram};
-use pmo_stdlib::reference::{fig3_path, paper_card, paper_robot, planar_mm};
+use pmo_stdlib::reference::{fig3_path, paper_card, paper_robot, planar_mm, space_card};
 use pmo_stdlib::robot::{MotionLimits, Robot};
 use proptest::prelude::*;
 
@@ -293,26 +293,17 @@ fn random_limits(space: bool) -> impl Strategy<Value = MotionLimits> {
 /// The robot and card for a random path: planar as in the paper, or in
 /// space with joint 1 on axis 1.
 fn random_setup(space: bool, limits: MotionLimits) -> (Robot, pmo_stdlib::compiler::CardSetup) {
-    let mut card = paper_card();
     let mut robot = Robot {
         limits,
         resolution: 1e-3,
         ..paper_robot()
     };
-    if space {
+    let card = if space {
         robot.workspace = pmo_stdlib::robot::Workspace::Space;
-        card.axes.insert(
-            0,
-            pmo_stdlib::program::AxisHeader {
-                axis: 1,
-                joint: 1,
-                gear: 62.61,
-                encoder: 1000,
-                sign: 1,
-                gain: 8,
-            },
-        );
-    }
+        space_card()
+    } else {
+        paper_card()
+    };
     (robot, card)
 }
 

@@ -246,21 +246,13 @@ impl TimeOptimal {
         settle_below: Option<usize>,
     ) -> usize {
         let mut planes = [HalfPlane::default(); MAX_CONSTRAINTS];
-        let hi = &mut self.controllable;
         for i in (0..top).rev() {
-            let m = constraints(
-                path,
-                limits,
-                self.derivatives[i],
-                (i, scale[i]),
-                (0.0, hi[i + 1]),
-                &mut planes,
-            );
+            let m = self.interval_planes(path, limits, scale, i, &mut planes);
             let new = largest_feasible_x(&planes[..m], cap[i]);
-            if settle_below.is_some_and(|a| i < a) && new == hi[i] {
+            if settle_below.is_some_and(|a| i < a) && new == self.controllable[i] {
                 return i + 1;
             }
-            hi[i] = new;
+            self.controllable[i] = new;
         }
         0
     }
@@ -277,23 +269,37 @@ impl TimeOptimal {
         rejoin_after: Option<usize>,
     ) {
         let mut planes = [HalfPlane::default(); MAX_CONSTRAINTS];
-        let (x, hi) = (&mut self.x, &self.controllable);
         for i in from..path.intervals() {
-            let m = constraints(
-                path,
-                limits,
-                self.derivatives[i],
-                (i, scale[i]),
-                (0.0, hi[i + 1]),
-                &mut planes,
-            );
-            let u = max_u(&planes[..m], x[i]);
-            let next = (x[i] + 2.0 * path.interval_length(i) * u).clamp(0.0, hi[i + 1]);
-            if rejoin_after.is_some_and(|b| i + 1 > b) && next == x[i + 1] {
+            let m = self.interval_planes(path, limits, scale, i, &mut planes);
+            let u = max_u(&planes[..m], self.x[i]);
+            let next = self.x[i] + 2.0 * path.interval_length(i) * u;
+            let next = next.clamp(0.0, self.controllable[i + 1]);
+            if rejoin_after.is_some_and(|b| i + 1 > b) && next == self.x[i + 1] {
                 return;
             }
-            x[i + 1] = next;
+            self.x[i + 1] = next;
         }
+    }
+
+    /// The constraints of interval `i`, ending inside the next node's
+    /// controllable set.
+    fn interval_planes(
+        &self,
+        path: &JointPath,
+        limits: &MotionLimits,
+        scale: &[f64],
+        i: usize,
+        planes: &mut [HalfPlane; MAX_CONSTRAINTS],
+    ) -> usize {
+        let next = (0.0, self.controllable[i + 1]);
+        constraints(
+            path,
+            limits,
+            self.derivatives[i],
+            (i, scale[i]),
+            next,
+            planes,
+        )
     }
 }
 
