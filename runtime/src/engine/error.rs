@@ -221,15 +221,18 @@ impl ScriptError {
                     &[
                         &mm(*lambda),
                         &joint.to_string(),
-                        &format!("{asked:.4} rad/s"),
-                        &format!("{allowed:.4} rad/s"),
+                        &format!("{} rad/s", four_decimals(*asked)),
+                        &format!("{} rad/s", four_decimals(*allowed)),
                     ],
                 ),
                 ProfileError::EnergyTooHigh {
                     energy, max_energy, ..
                 } => ScriptError::new(
                     &codes::ENERGY_TOO_HIGH,
-                    &[&format!("{energy:.4} J"), &format!("{max_energy:.4} J")],
+                    &[
+                        &format!("{} J", four_decimals(*energy)),
+                        &format!("{} J", four_decimals(*max_energy)),
+                    ],
                 ),
                 ProfileError::BadSpeed { lambda, speed } => ScriptError::new(
                     &codes::SPEED_NOT_POSITIVE,
@@ -359,6 +362,26 @@ pub fn type_mismatch(what: &str, expected: &str, found: &str) -> ScriptError {
     ScriptError::new(&codes::TYPE_MISMATCH, &[what, expected, found])
 }
 
+/// Four decimals, the precision a limit is read at, unless that would show
+/// a value that is not zero as `0.0000` (a `vmax 1e-12 rad/s`): then four
+/// significant digits.
+fn four_decimals(x: f64) -> String {
+    if x != 0.0 && x.abs() < 5e-5 {
+        format!("{x:.3e}")
+    } else {
+        number_fixed(x, 4)
+    }
+}
+
+/// `x` with `decimals` decimals, or as [`number`] where that would print hundreds of digits.
+fn number_fixed(x: f64, decimals: usize) -> String {
+    if x.abs() >= 1e15 {
+        number(x)
+    } else {
+        format!("{x:.decimals$}")
+    }
+}
+
 /// A number as a message shows it: `1e308`, not 309 digits.
 pub fn number(x: f64) -> String {
     if x != 0.0 && !(1e-6..1e15).contains(&x.abs()) {
@@ -371,4 +394,17 @@ pub fn number(x: f64) -> String {
 /// A card or setting value out of range (E0805).
 pub fn out_of_range(what: &str, value: &str, range: &str) -> ScriptError {
     ScriptError::new(&codes::CARD_VALUE_RANGE, &[what, value, range])
+}
+
+#[cfg(test)]
+mod four_decimals_tests {
+    use super::four_decimals;
+
+    #[test]
+    fn a_tiny_limit_is_not_shown_as_zero() {
+        assert_eq!(four_decimals(0.5), "0.5000");
+        assert_eq!(four_decimals(1e-12), "1.000e-12");
+        assert_eq!(four_decimals(0.0), "0.0000");
+        assert_eq!(four_decimals(1e300), "1e300");
+    }
 }
