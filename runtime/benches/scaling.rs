@@ -1,6 +1,6 @@
 //! How the whole `pmo check` process scales with the size of its input:
 //! n = 10³…10⁶ of pushes, nested values, bad lines (diagnostics), path
-//! segments and seconds of `wait`. Prints wall time and peak resident memory
+//! segments and n/20 seconds of `wait`. Prints wall time and peak resident memory
 //! per run; each should grow linearly in n (docs/decisions.md, Execution).
 //!
 //! `cargo bench -p pmo-runtime --bench scaling` (whole processes of the
@@ -37,16 +37,10 @@ goto p.start;
 move p cruise;"
             ),
         ),
-        // 10⁶ s of wait still allocates per cycle (5.5 GB) until programs
-        // store constant stretches as runs: not run at that size.
-        (
-            "wait seconds",
-            if n < 1_000_000 {
-                format!("{HEADER}wait {n} s;")
-            } else {
-                String::new()
-            },
-        ),
+        // n / 20 seconds: 50 s to 13.9 h, inside the program's cycle limit
+        // (E0708 at 16.5 h); the pulses are one run, the trajectory one
+        // sample per cycle.
+        ("wait n/20 seconds", format!("{HEADER}wait {} s;", n / 20)),
     ]
 }
 
@@ -97,20 +91,18 @@ fn main() {
         .filter(|a| !a.starts_with("--"))
         .collect();
     println!(
-        "{:<14} {:>9} {:>10} {:>10}",
+        "{:<18} {:>9} {:>10} {:>10}",
         "case", "n", "seconds", "peak MB"
     );
     for exp in 3..=6 {
         let n = 10u64.pow(exp);
         for (case, source) in scripts(n) {
-            if source.is_empty()
-                || !filter.is_empty() && !filter.iter().any(|f| case.contains(f.as_str()))
-            {
+            if !filter.is_empty() && !filter.iter().any(|f| case.contains(f.as_str())) {
                 continue;
             }
             match measure(&source, Duration::from_secs(120)) {
-                Some((s, mb)) => println!("{case:<14} {n:>9} {s:>10.3} {mb:>10.1}"),
-                None => println!("{case:<14} {n:>9} {:>10} {:>10}", "> 120", "-"),
+                Some((s, mb)) => println!("{case:<18} {n:>9} {s:>10.3} {mb:>10.1}"),
+                None => println!("{case:<18} {n:>9} {:>10} {:>10}", "> 120", "-"),
             }
         }
     }
