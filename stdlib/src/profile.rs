@@ -234,14 +234,15 @@ pub fn plan(
 ) -> Result<PlannedMove, Located> {
     let limits = &robot.limits;
     limits::validate(limits, robot.moving_joints())?;
-    let bounds = limits::IntervalBounds::new(path, limits);
+    // eq (24) per interval, for the profiles that read it (not time_optimal with accelerations).
+    let bounds = || limits::IntervalBounds::new(path, limits);
     let dominance_switches = dominance::switches(path, limits);
     let accel = limits.has_acceleration_limits();
     let collocated = limits::IntervalBounds::collocated_node_bounds(path, limits);
     let mut energy = None;
     let (law, cap) = match profile {
-        Profile::Cruise | Profile::TimeOptimal if !accel => (Law::Formula, bounds.speed.clone()),
-        Profile::Cruise => (Law::Cruise, bounds.node_bounds()),
+        Profile::Cruise | Profile::TimeOptimal if !accel => (Law::Formula, bounds().speed),
+        Profile::Cruise => (Law::Cruise, bounds().node_bounds()),
         Profile::TimeOptimal => (Law::TimeOptimal, collocated.clone()),
         Profile::ConstantEnergy {
             energy: level,
@@ -253,7 +254,7 @@ pub fn plan(
             (Law::follow_or_optimal(accel), target)
         }
         Profile::Speed { law, clamp } => {
-            let target = limits::speed_target(path, &bounds, limits, law, clamp)?;
+            let target = limits::speed_target(path, &bounds(), limits, law, clamp)?;
             (Law::follow_or_optimal(accel), target)
         }
     };
