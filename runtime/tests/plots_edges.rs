@@ -3,8 +3,8 @@
 
 use pmo_runtime::plots::{PlotOptions, RunTrace, write_plots};
 use pmo_stdlib::compiler::MotionCompiler;
-use pmo_stdlib::program::{AxisHeader, PulseProgram};
-use pmo_stdlib::reference::{paper_card, paper_robot};
+use pmo_stdlib::program::PulseProgram;
+use pmo_stdlib::reference::{paper_card, paper_robot, space_card};
 use std::path::PathBuf;
 
 fn dir(name: &str) -> PathBuf {
@@ -74,19 +74,7 @@ fn single_cycle_program_plots() {
 
 #[test]
 fn joint_1_moving_gives_a_top_view_and_theta1() {
-    let mut card = paper_card();
-    card.axes.insert(
-        0,
-        AxisHeader {
-            axis: 1,
-            joint: 1,
-            gear: 62.61,
-            encoder: 1000,
-            sign: 1,
-            gain: 8,
-        },
-    );
-    let mut c = MotionCompiler::new(paper_robot(), card).unwrap();
+    let mut c = MotionCompiler::new(paper_robot(), space_card()).unwrap();
     let start = c.position();
     c.goto_joints([start[0] + 0.6, start[1] + 0.2, start[2] - 0.3])
         .unwrap();

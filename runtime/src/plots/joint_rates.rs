@@ -72,13 +72,8 @@ const LIMIT_TOLERANCE: f64 = 1e-6;
 /// move names.
 const NOTE_DROP_PX: f64 = 18.0;
 
-pub fn size(data: &Series) -> (u32, u32) {
-    let panels = data.plotted_joints().len() as u32;
-    (
-        style::WIDTH,
-        style::HEIGHT.max(50 + style::PANEL_HEIGHT * panels),
-    )
-}
+/// One panel per plotted joint, as the joint angles.
+pub use super::joints::size;
 
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
