@@ -9,7 +9,9 @@
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const HEADER: &str = "robot puma560 { joint 2 { vmax 0.5 rad/s; } joint 3 { vmax 0.5 rad/s; } }\n";
+#[path = "common/scripts.rs"]
+mod scripts;
+use scripts::{HEADER, scripted_path};
 
 fn scripts(n: u64) -> Vec<(&'static str, String)> {
     vec![
@@ -22,21 +24,7 @@ fn scripts(n: u64) -> Vec<(&'static str, String)> {
             format!("let a = []; for i in 0..{n} {{ a.push([i, #{{ x: [i] }}]); }}"),
         ),
         ("diagnostics", "let x = 1 mm; §\n".repeat(n as usize)),
-        (
-            "path segments",
-            format!(
-                "{HEADER}robot puma560 {{ resolution 1 mm; }}
-path p {{
-    from (300 mm, 300 mm);
-    for i in 1..={n} {{
-        let a = i * 6.283185307 / {n};
-        line to (450 mm + 150 mm * cos(a + 3.14159265), 300 mm + 100 mm * sin(a) * 0.999);
-    }}
-}}
-goto p.start;
-move p cruise;"
-            ),
-        ),
+        ("path segments", scripted_path(n as usize, "cruise")),
         // n / 20 seconds: 50 s to 13.9 h, inside the program's cycle limit
         // (E0708 at 16.5 h); the pulses are one run, the trajectory one
         // sample per cycle.

@@ -1,19 +1,11 @@
 //! The `pmo` command's exit codes and outputs: 0 ok, 1 script errors, 2 usage.
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::Command;
 
 fn pmo(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_pmo"))
-        .args(args)
-        .env("NO_COLOR", "1")
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    common::run(common::pmo_command().args(args))
 }
 
 fn example(name: &str) -> String {

@@ -2,6 +2,8 @@
 //! onto the script, plots that cannot be written are an error (exit 2) and
 //! leave no half-written file; a script can come from standard input.
 
+mod common;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -21,16 +23,8 @@ fn fig3() -> String {
 }
 
 fn pmo_in(cwd: &Path, args: &[&str]) -> (i32, String) {
-    let out = Command::new(PMO)
-        .args(args)
-        .current_dir(cwd)
-        .env("NO_COLOR", "1")
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    let (code, _, stderr) = common::run(common::pmo_command().args(args).current_dir(cwd));
+    (code, stderr)
 }
 
 fn leftovers(d: &Path) -> Vec<String> {

@@ -3,7 +3,8 @@
 //! between `check` and `run`, the simulator's settings' ranges, and a run
 //! that ends off target.
 
-use std::process::Command;
+mod common;
+
 use std::time::{Duration, Instant};
 
 fn pmo(args: &[&str], script: &str) -> (i32, String, String) {
@@ -12,17 +13,11 @@ fn pmo(args: &[&str], script: &str) -> (i32, String, String) {
     let n = SCRIPTS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let file = dir.join(format!("s{n}.pmo"));
     std::fs::write(&file, script).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_pmo"))
-        .args(&args[..1])
-        .arg(&file)
-        .args(&args[1..])
-        .env("NO_COLOR", "1")
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
+    common::run(
+        common::pmo_command()
+            .args(&args[..1])
+            .arg(&file)
+            .args(&args[1..]),
     )
 }
 
