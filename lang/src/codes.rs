@@ -282,6 +282,9 @@ codes! {
     TIME_LIMIT = "E0909" "time-limit" Error,
         "the script ran longer than {0}",
         help "look for a loop that never ends or a heavy speed law; `--timeout SECONDS` raises the limit";
+    SETTING_FIXED = "E0920" "setting-fixed" Error,
+        "{0} cannot change after the first motion: {1}",
+        help "set it before the first goto, move or wait; at the REPL, `:reset` starts over with new settings";
     INTERNAL = "E0999" "internal" Error,
         "internal error: {0}",
         help "this is a bug in pmo; please report it with the script that caused it";

@@ -1,10 +1,7 @@
 //! Faults happen when they should, and each ends with a clear report and a safe card.
 
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
-
 use pmo_runtime::card::{AxisStatus, Card};
-use pmo_runtime::exec::{ExecOptions, FaultKind, Outcome, execute};
+use pmo_runtime::exec::{ExecOptions, FaultKind, Outcome, StopRequest, execute};
 use pmo_runtime::sim::demo::{FIG3_START, constant_pulses_program, fig3_header, trapezoid_program};
 use pmo_runtime::sim::{SimCard, SimParams};
 
@@ -96,12 +93,14 @@ fn overflow_is_seen_by_the_card_before_the_executor_resets() {
 }
 
 #[test]
-fn user_interrupt_stops_at_once() {
+fn a_second_stop_press_stops_at_once() {
     let program = trapezoid_program(fig3_header(8), FIG3_START, [0.0, 0.3, -0.3], 0.5, 1.0);
     let mut card = SimCard::for_program(&program, SimParams::default());
-    let flag = Arc::new(AtomicBool::new(true));
+    let stop = StopRequest::new();
+    stop.press();
+    stop.press();
     let options = ExecOptions {
-        interrupt: Some(flag),
+        stop: Some(stop),
         ..ExecOptions::default()
     };
     let report = execute(&mut card, &program, &options).unwrap();

@@ -19,6 +19,9 @@ use crate::program::{
 use crate::pulses::PulseEncoder;
 use crate::robot::{MotionLimits, Robot};
 
+mod settings;
+pub use settings::{COUNTS_PULSES, FIXES_POSE, FixedSetting, fixed_difference};
+
 /// The card settings a `card` block gives.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CardSetup {
@@ -48,6 +51,8 @@ const START_TOLERANCE: f64 = 1e-5;
 #[derive(Clone)]
 pub struct MotionCompiler {
     robot: Robot,
+    /// The card settings in force (the header's plus the changes so far).
+    card: CardSetup,
     dynamics: Puma560Dynamics,
     clock: DdaClock,
     encoder: PulseEncoder,
@@ -75,13 +80,13 @@ impl MotionCompiler {
         let clock = DdaClock::new(card.tick, card.requested_period)?;
         let encoder = PulseEncoder::new(&card.axes, robot.home, card.max_pulses_per_cycle)?;
         let header = Header {
-            card: card.model,
+            card: card.model.clone(),
             tick_s: clock.tick,
             requested_period_s: clock.requested,
             period_s: clock.period,
             divisor: clock.divisor,
             max_pulses_per_cycle: card.max_pulses_per_cycle,
-            axes: card.axes,
+            axes: card.axes.clone(),
             source_hash: None,
             robot: Some(RobotRecord {
                 kinematics: robot.kinematics.clone(),
@@ -97,6 +102,7 @@ impl MotionCompiler {
             q: robot.home,
             program: PulseProgram::new(header, start),
             robot,
+            card,
             dynamics: Puma560Dynamics::default(),
             clock,
             encoder,
@@ -238,7 +244,7 @@ impl MotionCompiler {
         self.check_cycles(cycles)?;
         let n = cycles as u64;
         let start_cycle = self.program.cycles();
-        let t0 = self.program.duration_s();
+        let t0 = self.program.end_time();
         self.program.push_cycles([0; 3], n);
         let period = self.clock.period;
         self.program
@@ -323,7 +329,7 @@ impl MotionCompiler {
         }
         let cycles = pulses.len() as u64;
         // Everything succeeded: commit.
-        let t0 = self.program.duration_s();
+        let t0 = self.program.end_time();
         for (j, p) in pulses.into_iter().enumerate() {
             self.program.push_cycle(p);
             self.program.trajectory.push(TrajectorySample {

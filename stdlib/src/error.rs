@@ -29,6 +29,8 @@ pub enum MotionError {
     Profile(#[from] crate::profile::ProfileError),
     #[error(transparent)]
     Pulse(#[from] crate::pulses::PulseError),
+    #[error(transparent)]
+    Fixed(#[from] crate::compiler::FixedSetting),
 }
 
 /// A [`MotionError`] with the place on the path where it happened, if any.
@@ -65,5 +67,6 @@ unlocated_from!(
     crate::geometry::GeometryError,
     crate::kinematics::KinematicsError,
     crate::profile::ProfileError,
-    crate::pulses::PulseError
+    crate::pulses::PulseError,
+    crate::compiler::FixedSetting
 );

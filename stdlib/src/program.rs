@@ -192,12 +192,59 @@ pub struct TrajectorySample {
     pub lambda: Option<f64>,
 }
 
+/// The version of the program format this build writes. Version 1 had no
+/// `format` field and no setting changes; it reads as a version-2 program
+/// without changes.
+pub const FORMAT_VERSION: u32 = 2;
+
+fn format_v1() -> u32 {
+    1
+}
+
+/// A card or robot setting that changes between two moves, from `cycle` on.
+///
+/// The header holds the settings of cycle 0; every later `card` or `robot`
+/// block (or assignment) that changes something the card or a reader of the
+/// program must know is recorded here, at the first cycle it applies to.
+/// Changes only fall between moves, where the arm is at rest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SettingChange {
+    /// The first DDA cycle (0-based) that runs with the new setting.
+    pub cycle: u64,
+    #[serde(flatten)]
+    pub setting: Setting,
+}
+
+/// What a [`SettingChange`] sets.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "setting", rename_all = "snake_case")]
+pub enum Setting {
+    /// The position-loop gain Kp of a card axis (1-based), written to the card.
+    Gain { axis: u8, gain: u8 },
+    /// A new DDA period: the time word written to the card, and the period it gives.
+    Dda {
+        divisor: u32,
+        period_s: f64,
+        requested_period_s: f64,
+    },
+    /// A new cap on |pulses| per cycle (checked by the compiler, recorded for readers).
+    MaxPulses { max: u32 },
+    /// New joint velocity/acceleration limits for the moves that follow.
+    Limits { limits: MotionLimits },
+}
+
 /// A whole compiled program.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PulseProgram {
+    /// [`FORMAT_VERSION`] when written by this build.
+    #[serde(default = "format_v1")]
+    pub format: u32,
     pub header: Header,
     pub runs: Vec<PulseRun>,
     pub moves: Vec<MoveRecord>,
+    /// Settings that change after cycle 0, in cycle order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub changes: Vec<SettingChange>,
     /// Planned state at cycle 0 and at the end of every cycle.
     pub trajectory: Vec<TrajectorySample>,
 }
@@ -205,11 +252,54 @@ pub struct PulseProgram {
 impl PulseProgram {
     pub fn new(header: Header, start: TrajectorySample) -> Self {
         PulseProgram {
+            format: FORMAT_VERSION,
             header,
             runs: Vec::new(),
             moves: Vec::new(),
+            changes: Vec::new(),
             trajectory: vec![start],
         }
+    }
+
+    /// The DDA period that `cycle` runs with, seconds.
+    pub fn period_at(&self, cycle: u64) -> f64 {
+        self.changes
+            .iter()
+            .take_while(|c| c.cycle <= cycle)
+            .fold(self.header.period_s, |p, c| match c.setting {
+                Setting::Dda { period_s, .. } => period_s,
+                _ => p,
+            })
+    }
+
+    /// The DDA time word that `cycle` runs with.
+    pub fn divisor_at(&self, cycle: u64) -> u32 {
+        self.changes
+            .iter()
+            .take_while(|c| c.cycle <= cycle)
+            .fold(self.header.divisor, |d, c| match c.setting {
+                Setting::Dda { divisor, .. } => divisor,
+                _ => d,
+            })
+    }
+
+    /// Every DDA time word the program uses (the header's and the changes').
+    pub fn divisors(&self) -> impl Iterator<Item = u32> + '_ {
+        std::iter::once(self.header.divisor).chain(self.changes.iter().filter_map(|c| {
+            match c.setting {
+                Setting::Dda { divisor, .. } => Some(divisor),
+                _ => None,
+            }
+        }))
+    }
+
+    /// Every gain written to `axis` (the header's and the changes').
+    pub fn gains(&self) -> impl Iterator<Item = (u8, u8)> + '_ {
+        let initial = self.header.axes.iter().map(|a| (a.axis, a.gain));
+        initial.chain(self.changes.iter().filter_map(|c| match c.setting {
+            Setting::Gain { axis, gain } => Some((axis, gain)),
+            _ => None,
+        }))
     }
 
     /// Appends one cycle's pulses, extending the last run when it repeats.
@@ -244,9 +334,26 @@ impl PulseProgram {
         self.runs.iter().map(|r| u64::from(r.repeat)).sum()
     }
 
-    /// Total duration on the card, seconds.
+    /// Time of the last planned sample, seconds: where the next move starts.
+    pub fn end_time(&self) -> f64 {
+        self.trajectory.last().map_or(0.0, |s| s.t)
+    }
+
+    /// Total duration on the card, seconds (each cycle at its own period).
     pub fn duration_s(&self) -> f64 {
-        self.cycles() as f64 * self.header.period_s
+        let mut t = 0.0;
+        let mut from = 0;
+        let mut period = self.header.period_s;
+        let end = self.cycles();
+        for c in &self.changes {
+            if let Setting::Dda { period_s, .. } = c.setting {
+                let to = c.cycle.min(end);
+                t += to.saturating_sub(from) as f64 * period;
+                from = from.max(to);
+                period = period_s;
+            }
+        }
+        t + end.saturating_sub(from) as f64 * period
     }
 
     /// Pulses cycle by cycle (the run-length encoding expanded lazily).

@@ -134,6 +134,11 @@ impl PulseEncoder {
         Ok(out)
     }
 
+    /// A new cap on |pulses| per cycle, from the next sample on.
+    pub fn set_max(&mut self, max: u32) {
+        self.max = max;
+    }
+
     /// Rounded absolute count per card axis at the last sample.
     pub fn counts(&self) -> [i64; AXES] {
         self.counts

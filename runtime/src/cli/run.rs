@@ -7,13 +7,13 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicU64};
+use std::sync::atomic::AtomicU64;
 
 use super::{EXIT_USAGE, Output, compile_file, display_name, files, progress};
 use crate::compile::{CompileOutput, Summary};
 use crate::driver::Pcl832Config;
 use crate::engine::Limits;
-use crate::exec::{self, ExecOptions, ExecutionReport, Pacing};
+use crate::exec::{self, ExecOptions, ExecutionReport, Pacing, StopRequest};
 use crate::plots::{self, PlotOptions, RunTrace};
 use pmo_stdlib::program::PulseProgram;
 
@@ -119,15 +119,16 @@ fn execute(
         options.target,
         progress.clone(),
     );
-    let interrupt = Arc::new(AtomicBool::new(false));
-    let flag = interrupt.clone();
-    // Ctrl-C stops the motion at the next cycle and leaves the card safe; a
-    // second handler cannot be installed (embedding), which is not an error.
-    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::SeqCst));
+    let stop = StopRequest::new();
+    let press = stop.clone();
+    // Ctrl-C holds the motion (a controlled stop along the path), a second
+    // one stops at once; either leaves the card safe. A second handler cannot
+    // be installed (embedding), which is not an error.
+    let _ = ctrlc::set_handler(move || press.press());
     match options.target {
         Target::Sim => {
             let opts = ExecOptions {
-                interrupt: Some(interrupt),
+                stop: Some(stop),
                 progress: Some(progress),
                 position_tolerance: Some(options.position_tolerance),
                 ..ExecOptions::default()
@@ -137,7 +138,7 @@ fn execute(
         Target::Pcl832 => {
             let opts = ExecOptions {
                 pacing: Pacing::RealTime,
-                interrupt: Some(interrupt),
+                stop: Some(stop),
                 progress: Some(progress),
                 position_tolerance: Some(options.position_tolerance),
                 ..ExecOptions::default()
@@ -180,11 +181,33 @@ fn execution_text(report: &ExecutionReport, target: Target) -> String {
             l.cycles
         ));
     }
+    if let Some(h) = &report.hold {
+        s.push_str(&format!("held         {}\n", hold_text(h)));
+    }
     for f in &report.faults {
         s.push_str(&format!("fault        {f}\n"));
     }
     s.push_str(&format!("result       {}\n", report.summary()));
     s
+}
+
+/// Where a feed hold began and where the arm stopped, for the summary.
+pub(crate) fn hold_text(h: &exec::HoldReport) -> String {
+    let at = h
+        .end_q
+        .map(|q| {
+            format!(
+                ", stopped at θ = ({:.3}°, {:.3}°, {:.3}°)",
+                q[0].to_degrees(),
+                q[1].to_degrees(),
+                q[2].to_degrees()
+            )
+        })
+        .unwrap_or_default();
+    format!(
+        "controlled stop from program cycle {} in {} cycles{at}",
+        h.from_cycle, h.cycles
+    )
 }
 
 /// Draws the plots into a staging folder beside the plot folder and moves

@@ -170,6 +170,7 @@ impl ScriptError {
         let whole = |code: &'static ErrorCode| ScriptError::say(code, e.to_string());
         match e {
             MotionError::Unit(u) => Self::unit(u.clone()),
+            MotionError::Fixed(f) => ScriptError::new(&codes::SETTING_FIXED, &[&f.what, f.why]),
             MotionError::Geometry(g) => match g {
                 GeometryError::NonFinite { .. } => whole(&codes::NON_FINITE),
                 GeometryError::RadiusTooSmall {

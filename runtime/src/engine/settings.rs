@@ -72,8 +72,15 @@ fn word(v: &Dynamic, what: &str, words: &[&str]) -> Result<String, ScriptError> 
     }
 }
 
+/// Why a setting of the robot's geometry or start is fixed once motion began.
+const FIXES_POSE: &str = pmo_stdlib::compiler::FIXES_POSE;
+/// Why an axis's mapping to its joint is fixed once motion began.
+const COUNTS_PULSES: &str = pmo_stdlib::compiler::COUNTS_PULSES;
+
 fn robot_set(s: &mut MotionState, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
-    s.check_not_started("robot")?;
+    if matches!(name, "plane_x" | "home") {
+        s.fixed_after_motion(&format!("`{}`", name.replace('_', " ")), FIXES_POSE)?;
+    }
     match name {
         "plane_x" => {
             let x = expect(v, Dim::LENGTH, "the plane's x")?;
@@ -140,7 +147,12 @@ fn robot_set(s: &mut MotionState, name: &str, v: &Dynamic) -> Result<(), ScriptE
 }
 
 fn joint_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
-    s.check_not_started("robot")?;
+    if matches!(name, "min" | "max") {
+        s.fixed_after_motion(
+            &format!("the range of joint {n}"),
+            "the program records it with the robot's geometry",
+        )?;
+    }
     let position_joint = (1..=3).contains(&n);
     if !(1..=6).contains(&n) || (!position_joint && matches!(name, "vmax" | "amax")) {
         return Err(range(format!(
@@ -183,7 +195,7 @@ fn joint_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(),
 /// (Table 1 by default). The closed-form inverse kinematics assumes the PUMA's
 /// structure, so only the lengths and twists change, not the kind of joint.
 fn dh_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
-    s.check_not_started("robot")?;
+    s.fixed_after_motion(&format!("DH row {n}"), FIXES_POSE)?;
     if !(1..=6).contains(&n) {
         return Err(out_of_range("the DH row", &n.to_string(), "1–6"));
     }
@@ -199,7 +211,6 @@ fn dh_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), Sc
 }
 
 fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
-    s.check_not_started("card")?;
     match name {
         "dda" => {
             let t = expect(v, Dim::TIME, "the DDA period")?;
@@ -208,6 +219,7 @@ fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(),
             s.dda_id = Some(id);
         }
         "base" => {
+            s.fixed_after_motion("the card's base address", "the card is in use at it")?;
             let base = integer(v, "the card's base address", 0, 0xFFFF)? as u16;
             pmo_stdlib::dda::check_pcl832_base(base).map_err(|range| {
                 out_of_range("the card's base address", &format!("{base:#x}"), &range)
@@ -220,6 +232,7 @@ fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(),
             s.card.max_pulses_per_cycle = max as u32;
         }
         other if let Some(r) = sim_settings::find(sim_settings::CARD, other) => {
+            s.fixed_after_motion(&format!("the simulator's `{other}`"), SIMULATED_HARDWARE)?;
             sim_settings::set_card(&mut s.sim, r, v)?
         }
         other => {
@@ -234,8 +247,10 @@ fn card_set(s: &mut MotionState, id: i64, name: &str, v: &Dynamic) -> Result<(),
     Ok(())
 }
 
+/// Why a simulator parameter is fixed once motion began.
+const SIMULATED_HARDWARE: &str = "it is the simulated hardware, the same for a whole program";
+
 fn axis_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), ScriptError> {
-    s.check_not_started("card")?;
     let axes = pmo_stdlib::program::AXES;
     if !(1..=axes as i64).contains(&n) {
         return Err(out_of_range(
@@ -245,6 +260,10 @@ fn axis_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), 
         ));
     }
     if let Some(r) = sim_settings::find(sim_settings::DRIVE, name) {
+        s.fixed_after_motion(
+            &format!("the simulator's `{name}` of axis {n}"),
+            SIMULATED_HARDWARE,
+        )?;
         return sim_settings::set_drive(&mut s.sim, n as usize, r, v);
     }
     if !AXIS_SETTINGS.contains(&name) {
@@ -254,6 +273,14 @@ fn axis_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), 
             .chain(sim_settings::names(sim_settings::DRIVE))
             .collect();
         return Err(unknown("axis", name, &known));
+    }
+    if name != "gain" || !s.card.axes.iter().any(|a| i64::from(a.axis) == n) {
+        let what = match name {
+            "gain" => format!("the axes in use (axis {n} is not one)"),
+            "invert" => format!("the direction of axis {n}"),
+            _ => format!("the {name} of axis {n}"),
+        };
+        s.fixed_after_motion(&what, COUNTS_PULSES)?;
     }
     let joint = match name {
         "joint" => Some(integer(v, &format!("the joint of axis {n}"), 1, 3)? as u8),
@@ -327,8 +354,7 @@ pub fn register(m: &mut Module) {
                         id: i64,
                         model: ImmutableString|
      -> Res<()> {
-        Ok(StateHandle::with(&ctx, |s| {
-            s.check_not_started("robot")?;
+        Ok(StateHandle::with(&ctx, |_| {
             if model != "puma560" {
                 return Err(range(format!("unknown robot `{model}`"))
                     .help("the robot pmo knows is `puma560`"));
@@ -365,14 +391,16 @@ pub fn register(m: &mut Module) {
                        model: ImmutableString|
      -> Res<()> {
         Ok(StateHandle::with(&ctx, |s| {
-            s.check_not_started("card")?;
             if model != "pcl832" {
                 return Err(
                     range(format!("unknown card `{model}`")).help("the card pmo knows is `pcl832`")
                 );
             }
-            // A card block lists its axes: start from none.
-            s.card.axes.clear();
+            // The first card block lists its axes: start from none. A later
+            // one changes only the settings it names.
+            if !s.started() {
+                s.card.axes.clear();
+            }
             Ok(())
         })
         .map_err(|e| e.at(id))?)

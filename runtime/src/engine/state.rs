@@ -67,22 +67,30 @@ impl MotionState {
         self.card.axes.iter().any(|a| a.joint == 1)
     }
 
-    /// Fails once motion has begun: the program header is fixed by then.
-    pub fn check_not_started(&self, what: &str) -> Result<(), ScriptError> {
-        if self.compiler.is_some() {
-            Err(ScriptError::say(
-                &codes::SCRIPT_ERROR,
-                format!("the {what} settings cannot be changed after the first motion statement"),
-            )
-            .help("put the robot and card blocks before the first goto, move or wait"))
+    /// Whether the first motion statement has run (the compiler exists).
+    pub fn started(&self) -> bool {
+        self.compiler.is_some()
+    }
+
+    /// Fails once motion has begun for a setting that cannot change then:
+    /// `what` names it, `why` says what it fixed (see
+    /// [`pmo_stdlib::compiler::fixed_difference`]).
+    pub fn fixed_after_motion(&self, what: &str, why: &str) -> Result<(), ScriptError> {
+        if self.started() {
+            Err(ScriptError::new(&codes::SETTING_FIXED, &[what, why]))
         } else {
             Ok(())
         }
     }
 
-    /// The compiler, created from the current settings at the first motion.
+    /// The compiler, created from the current settings at the first motion;
+    /// later, it takes the settings changed since the last move (a gain, the
+    /// DDA period, the joint limits), recorded at the cycle they apply from.
     pub fn compiler(&mut self) -> Result<&mut MotionCompiler, ScriptError> {
-        if self.compiler.is_none() {
+        if let Some(c) = self.compiler.as_mut() {
+            c.apply_settings(&self.robot, &self.card)
+                .map_err(|e| ScriptError::motion(&e.error))?;
+        } else {
             let mut robot = self.robot.clone();
             robot.workspace = if self.in_space() {
                 Workspace::Space

@@ -13,6 +13,27 @@ pub enum Outcome {
     /// Every cycle ran, but an axis ended farther from its target than the
     /// tolerance ([`FaultKind::OffTarget`]): the servo could not follow.
     OffTarget,
+    /// The user asked for a stop and the arm decelerated along the path to
+    /// rest ([`ExecutionReport::hold`] says where).
+    Held,
+}
+
+/// A feed hold that ran: where it began and where the arm stopped.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HoldReport {
+    /// The first program cycle the hold replaced (0-based over the program).
+    pub from_cycle: u64,
+    /// DDA cycles the stop took.
+    pub cycles: u64,
+    /// How far along the move's plan the arm got during the stop, in cycles of the plan.
+    pub progress_cycles: f64,
+    /// Relative excess over a joint limit the stop needed (0: none).
+    pub excess: f64,
+    /// Planned joint angles where the arm stopped, rad.
+    pub end_q: Option<[f64; 3]>,
+    /// The pulses the stop sent, one triple per cycle.
+    #[serde(skip)]
+    pub pulses: Vec<[i32; 3]>,
 }
 
 /// Something that stopped (or would have stopped) the motion.
@@ -125,7 +146,7 @@ pub struct ExecutionReport {
     pub program_cycles: u64,
     /// Program cycles run.
     pub cycles_run: u64,
-    /// `cycles_run × period_s`, s.
+    /// Time of the program and hold cycles run (each at its DDA period), s.
     pub executed_time_s: f64,
     /// Settling cycles run after the program (zero pulses).
     pub settle_cycles_run: u64,
@@ -137,12 +158,21 @@ pub struct ExecutionReport {
     pub final_joint_error_rad: Option<[f64; 3]>,
     /// The card was left with zero pulses loaded and the DDA stopped (reset).
     pub card_left_safe: bool,
+    /// The feed hold, when the user stopped the motion.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hold: Option<HoldReport>,
     pub traces: Traces,
 }
 
 impl ExecutionReport {
+    /// Every cycle ran and every axis ended on target.
     pub fn completed(&self) -> bool {
         self.outcome == Outcome::Completed
+    }
+
+    /// The arm is at rest where the plan says (completed, or held to a stop).
+    pub fn at_rest(&self) -> bool {
+        matches!(self.outcome, Outcome::Completed | Outcome::Held)
     }
 
     /// Largest |following error| over all axes, pulses.
@@ -158,6 +188,7 @@ impl ExecutionReport {
             (Outcome::Stopped, None) => "stopped".to_string(),
             (Outcome::OffTarget, Some(f)) => format!("off target: {f}"),
             (Outcome::OffTarget, None) => "off target".to_string(),
+            (Outcome::Held, _) => "held".to_string(),
         };
         format!(
             "{head}  {:.2} s  {} cycles  max following error {} pulses",
