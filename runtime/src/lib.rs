@@ -7,6 +7,7 @@ pub mod diagnostics;
 pub mod driver;
 pub mod engine;
 pub mod exec;
+pub mod live;
 pub mod plots;
 pub mod session;
 pub mod sim;

@@ -19,6 +19,7 @@ use crate::program::{
 use crate::pulses::PulseEncoder;
 use crate::robot::{MotionLimits, Robot};
 
+mod cut;
 mod settings;
 pub use settings::{COUNTS_PULSES, FIXES_POSE, FixedSetting, fixed_difference};
 
@@ -268,6 +269,7 @@ impl MotionCompiler {
             cruise_peaks: None,
             energy_j: None,
             speed_bounds: Vec::new(),
+            cut_short: false,
         });
         Ok(self.program.moves.last().expect("just pushed"))
     }
@@ -356,6 +358,7 @@ impl MotionCompiler {
             cruise_peaks,
             energy_j: m.energy,
             speed_bounds: m.speed_bounds,
+            cut_short: false,
         });
         Ok(self.program.moves.last().expect("just pushed"))
     }

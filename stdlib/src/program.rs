@@ -152,6 +152,10 @@ pub struct MoveRecord {
     /// Path moves: the speed bounds along the path, thinned for plots.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub speed_bounds: Vec<SpeedBound>,
+    /// The move was stopped before its end (a feed hold or a fault); its
+    /// cycles and pulses are what was sent.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub cut_short: bool,
 }
 
 /// Peak joint accelerations of a cruise move, transients apart from cruising.
@@ -332,6 +336,61 @@ impl PulseProgram {
     /// Total number of DDA cycles.
     pub fn cycles(&self) -> u64 {
         self.runs.iter().map(|r| u64::from(r.repeat)).sum()
+    }
+
+    /// The cycles `range` as a program of their own: the settings in force
+    /// at its start in the header, its moves and changes rebased to cycle 0,
+    /// its trajectory from the sample before its first cycle (for the
+    /// plots and the file of one REPL statement).
+    pub fn slice(&self, range: std::ops::Range<u64>) -> PulseProgram {
+        let end = range.end.min(self.cycles());
+        let start = range.start.min(end);
+        let mut header = self.header.clone();
+        header.period_s = self.period_at(start);
+        header.divisor = self.divisor_at(start);
+        for c in self.changes.iter().take_while(|c| c.cycle <= start) {
+            match &c.setting {
+                Setting::Gain { axis, gain } => {
+                    if let Some(a) = header.axes.iter_mut().find(|a| a.axis == *axis) {
+                        a.gain = *gain;
+                    }
+                }
+                Setting::Dda {
+                    requested_period_s, ..
+                } => header.requested_period_s = *requested_period_s,
+                Setting::MaxPulses { max } => header.max_pulses_per_cycle = *max,
+                Setting::Limits { limits } => {
+                    if let Some(r) = header.robot.as_mut() {
+                        r.limits = *limits;
+                    }
+                }
+            }
+        }
+        let mut out = PulseProgram::new(header, self.trajectory[start as usize]);
+        let skip = usize::try_from(start).unwrap_or(usize::MAX);
+        for p in self.pulses().skip(skip).take((end - start) as usize) {
+            out.push_cycle(p);
+        }
+        out.trajectory = self.trajectory[start as usize..=end as usize].to_vec();
+        out.moves = self
+            .moves
+            .iter()
+            .filter(|m| m.start_cycle >= start && m.start_cycle < end)
+            .map(|m| MoveRecord {
+                start_cycle: m.start_cycle - start,
+                ..m.clone()
+            })
+            .collect();
+        out.changes = self
+            .changes
+            .iter()
+            .filter(|c| c.cycle > start && c.cycle <= end)
+            .map(|c| SettingChange {
+                cycle: c.cycle - start,
+                ..c.clone()
+            })
+            .collect();
+        out
     }
 
     /// Time of the last planned sample, seconds: where the next move starts.

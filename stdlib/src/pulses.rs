@@ -139,6 +139,12 @@ impl PulseEncoder {
         self.max = max;
     }
 
+    /// Counts from here on are relative to these (a move cut short ends
+    /// where its pulses, not its plan, took the axes).
+    pub fn set_counts(&mut self, counts: [i64; AXES]) {
+        self.counts = counts;
+    }
+
     /// Rounded absolute count per card axis at the last sample.
     pub fn counts(&self) -> [i64; AXES] {
         self.counts

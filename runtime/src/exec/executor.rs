@@ -367,6 +367,7 @@ impl<C: Card> Executor<C> {
                             .end()
                             .or_else(|| program.trajectory.get(from as usize).map(|s| s.q)),
                         pulses: h.pulses.clone(),
+                        q: h.q.clone(),
                     });
                     feed.hold(h);
                 }

@@ -34,6 +34,9 @@ pub struct HoldReport {
     /// The pulses the stop sent, one triple per cycle.
     #[serde(skip)]
     pub pulses: Vec<[i32; 3]>,
+    /// The planned joint angles at the end of each of its cycles, rad.
+    #[serde(skip)]
+    pub q: Vec<[f64; 3]>,
 }
 
 /// Something that stopped (or would have stopped) the motion.

@@ -1,0 +1,130 @@
+//! The live session: statements executed as they come, on a card that stays.
+
+use pmo_runtime::exec::{Outcome, StopLevel};
+use pmo_runtime::live::{Live, LiveOptions, ReplyStatus};
+
+const SETUP: &str = r#"
+robot puma560 {
+    plane x = -149.09 mm;
+    elbow up;
+    joint 2 { vmax 0.5 rad/s; amax 1 rad/s^2; }
+    joint 3 { vmax 0.5 rad/s; amax 1 rad/s^2; }
+}
+card pcl832 {
+    dda 15 ms;
+    axis 2 { joint 2; gear 107.36; encoder 800;  gain 8; }
+    axis 3 { joint 3; gear 53.69;  encoder 1000; gain 8; }
+}
+path weld {
+    from (150 mm, 350 mm);
+    line to (450 mm, 350 mm);
+    arc  to (666.506 mm, 225 mm) radius 250 mm cw;
+}
+"#;
+
+fn live() -> Live {
+    let mut live = Live::new(LiveOptions::default());
+    let r = live.submit(SETUP);
+    assert_eq!(
+        r.status,
+        ReplyStatus::Ok,
+        "{}: {:?}",
+        r.headline,
+        r.diagnostics
+    );
+    live
+}
+
+#[test]
+fn each_statement_moves_at_once_and_the_next_starts_where_the_arm_stopped() {
+    let mut live = live();
+    let r = live.submit("goto weld.start;");
+    assert_eq!(r.status, ReplyStatus::Ok, "{}", r.headline);
+    let goto = r.motion.expect("a motion");
+    assert!(goto.cycles > 0 && goto.outcome == Outcome::Completed);
+    assert!(r.headline.starts_with("ok goto"), "{}", r.headline);
+    let r = live.submit("move weld time_optimal;");
+    assert_eq!(r.status, ReplyStatus::Ok, "{}", r.headline);
+    let program = live.program().unwrap();
+    assert_eq!(program.moves.len(), 2);
+    // The card kept its state: the second run did not start from a reset arm.
+    let status = live.status();
+    let card = status.card.expect("opened");
+    assert!(card.configured);
+    let arm = card.joint_angles.unwrap();
+    for j in 1..3 {
+        assert!(
+            (arm[j] - status.joints[j]).abs() < 2e-3,
+            "{arm:?} {:?}",
+            status.joints
+        );
+    }
+}
+
+#[test]
+fn a_gain_change_between_moves_reaches_the_card_and_changes_the_following_error() {
+    let mut live = live();
+    live.submit("goto weld.start;");
+    let low = live.submit("move weld time_optimal;").motion.unwrap();
+    live.submit("goto weld.start;");
+    let r = live.submit("card pcl832 { axis 2 { gain 16; } axis 3 { gain 16; } }");
+    assert_eq!(
+        r.status,
+        ReplyStatus::Ok,
+        "{}: {:?}",
+        r.headline,
+        r.diagnostics
+    );
+    let high = live.submit("move weld time_optimal;").motion.unwrap();
+    let program = live.program().unwrap();
+    assert_eq!(program.changes.len(), 2, "{:?}", program.changes);
+    // A P loop's following error at a given speed is inversely proportional to its gain.
+    let ratio = f64::from(low.max_following_error) / f64::from(high.max_following_error);
+    assert!(
+        (1.6..2.4).contains(&ratio),
+        "{} → {}",
+        low.max_following_error,
+        high.max_following_error
+    );
+}
+
+#[test]
+fn a_fixed_setting_cannot_change_after_motion() {
+    let mut live = live();
+    live.submit("goto weld.start;");
+    let r = live.submit("card pcl832 { axis 2 { gear 50; } }");
+    assert_eq!(r.status, ReplyStatus::Error);
+    assert!(r.headline.starts_with("error[E0920]"), "{}", r.headline);
+}
+
+#[test]
+fn a_stop_press_holds_the_move_and_the_session_goes_on_from_there() {
+    let mut live = live();
+    live.submit("goto weld.start;");
+    live.progress()
+        .store(0, std::sync::atomic::Ordering::Relaxed);
+    let stop = live.stop_request();
+    let progress = live.progress();
+    // Press once the move is a third of the way.
+    let watcher = std::thread::spawn(move || {
+        while progress.load(std::sync::atomic::Ordering::Relaxed) < 100 {
+            std::thread::yield_now();
+        }
+        stop.request(StopLevel::Hold);
+    });
+    let r = live.submit("move weld time_optimal;");
+    watcher.join().unwrap();
+    let m = r.motion.expect("a motion");
+    assert_eq!(m.outcome, Outcome::Held, "{}", r.headline);
+    let hold = m.hold.unwrap();
+    assert!(hold.excess == 0.0, "{hold:?}");
+    assert!(hold.cycles > 5, "{hold:?}");
+    // The compiler stands where the hold ended, and the pulses sum to it.
+    let program = live.program().unwrap();
+    assert!(program.moves.last().unwrap().cut_short);
+    let status = live.status();
+    assert_eq!(status.joints, hold.end_q.unwrap());
+    // And goes on from there.
+    let r = live.submit("goto weld.start;");
+    assert_eq!(r.status, ReplyStatus::Ok, "{}", r.headline);
+}
