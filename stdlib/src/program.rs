@@ -448,8 +448,17 @@ impl PulseProgram {
         serde_json::to_string_pretty(self).expect("a pulse program always serialises")
     }
 
+    /// Reads a program of this build's [`FORMAT_VERSION`] or older; a newer
+    /// one is refused rather than half understood.
     pub fn from_json(text: &str) -> Result<Self, serde_json::Error> {
-        serde_json::from_str(text)
+        let program: PulseProgram = serde_json::from_str(text)?;
+        if program.format > FORMAT_VERSION {
+            return Err(serde::de::Error::custom(format!(
+                "the program is of format {}, this pmo reads formats up to {FORMAT_VERSION}; use a newer pmo",
+                program.format
+            )));
+        }
+        Ok(program)
     }
 
     /// One row per DDA cycle: cycle, end time, pulses per axis, planned θ1–θ3 at the end of the cycle.

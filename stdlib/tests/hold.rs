@@ -142,3 +142,11 @@ fn a_program_of_format_1_reads_as_one_without_changes() {
     assert!(old.changes.is_empty());
     assert_eq!(old.cycles(), p.cycles());
 }
+
+#[test]
+fn a_program_of_a_newer_format_is_refused() {
+    let p = fig3_program(Profile::TimeOptimal);
+    let text = p.to_json().replacen("\"format\": 2", "\"format\": 3", 1);
+    let e = PulseProgram::from_json(&text).unwrap_err();
+    assert!(e.to_string().contains("format 3"), "{e}");
+}

@@ -278,6 +278,7 @@ fn axis_set(s: &mut MotionState, n: i64, name: &str, v: &Dynamic) -> Result<(), 
         let what = match name {
             "gain" => format!("the axes in use (axis {n} is not one)"),
             "invert" => format!("the direction of axis {n}"),
+            "gear" => format!("the gear ratio of axis {n}"),
             _ => format!("the {name} of axis {n}"),
         };
         s.fixed_after_motion(&what, COUNTS_PULSES)?;
