@@ -1,4 +1,6 @@
 //! What the CLI tests share: running the real `pmo` binary.
+// Each test binary compiles this module and uses a part of it.
+#![allow(dead_code)]
 
 use std::process::Command;
 
