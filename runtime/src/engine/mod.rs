@@ -27,6 +27,7 @@ macro_rules! reg {
 
 pub mod budget;
 pub mod error;
+mod host;
 pub mod memory;
 mod motion;
 pub mod path;
@@ -96,6 +97,8 @@ struct Modules {
 #[derive(Clone)]
 pub struct PmoEngine {
     modules: Arc<Modules>,
+    /// The embedding host's functions and constants ([`PmoEngine::register_fn`]).
+    host: host::HostItems,
     pub limits: Limits,
 }
 
@@ -121,6 +124,7 @@ impl PmoEngine {
                 std,
                 api: api.into(),
             }),
+            host: host::HostItems::default(),
             limits: Limits::default(),
         }
     }
@@ -145,6 +149,7 @@ impl PmoEngine {
         let mut e = Engine::new_raw();
         e.register_global_module(self.modules.std.clone());
         e.register_global_module(self.modules.api.clone());
+        self.host.install(&mut e);
         e.set_optimization_level(OptimizationLevel::Simple);
         let l = &self.limits;
         e.set_max_call_levels(l.max_call_levels)
