@@ -58,6 +58,14 @@ impl Diagnostic {
         self
     }
 
+    /// Moves the span and the labels' spans `offset` bytes on.
+    pub fn shift(&mut self, offset: usize) {
+        self.span = self.span.shifted(offset);
+        for l in &mut self.labels {
+            l.span = l.span.shifted(offset);
+        }
+    }
+
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
     }

@@ -21,7 +21,10 @@ pub struct MapEntry {
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct SourceMap {
-    /// Span id → user span.
+    /// The span id of `spans[0]`: a session numbers the ids of all its
+    /// entries in one sequence, so an id names one statement of the session.
+    pub first_id: usize,
+    /// Span id − `first_id` → user span.
     pub spans: Vec<Span>,
     /// Sorted by `generated.start`, non-overlapping.
     pub entries: Vec<MapEntry>,
@@ -33,14 +36,38 @@ pub struct SourceMap {
 }
 
 impl SourceMap {
+    /// An empty map whose span ids start at `first_id`.
+    pub fn starting_at(first_id: usize) -> Self {
+        SourceMap {
+            first_id,
+            ..SourceMap::default()
+        }
+    }
+
     /// The user span of span id `id` (the first argument of a `__` call).
     pub fn span(&self, id: usize) -> Option<Span> {
-        self.spans.get(id).copied()
+        self.spans.get(id.checked_sub(self.first_id)?).copied()
+    }
+
+    /// The span id after the last one of this map.
+    pub fn next_id(&self) -> usize {
+        self.first_id + self.spans.len()
     }
 
     pub(crate) fn add_span(&mut self, span: Span) -> usize {
         self.spans.push(span);
-        self.spans.len() - 1
+        self.next_id() - 1
+    }
+
+    /// Moves every user span `offset` bytes on: the entry's text starts
+    /// there in the session's transcript.
+    pub(crate) fn shift(&mut self, offset: usize) {
+        for s in &mut self.spans {
+            *s = s.shifted(offset);
+        }
+        for e in &mut self.entries {
+            e.user = e.user.shifted(offset);
+        }
     }
 
     pub(crate) fn add_entry(&mut self, generated: Span, user: Span) {

@@ -35,6 +35,11 @@ impl Span {
         self.start == self.end
     }
 
+    /// The same range `offset` bytes further on.
+    pub const fn shifted(self, offset: usize) -> Span {
+        Span::new(self.start + offset, self.end + offset)
+    }
+
     pub fn text(self, source: &str) -> &str {
         &source[self.start..self.end]
     }

@@ -27,18 +27,37 @@ pub struct Translation {
     pub warnings: Vec<Diagnostic>,
 }
 
+/// Where a translated text sits in a longer one (a session's transcript):
+/// its byte offset, and the first span id it may use.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Origin {
+    pub offset: usize,
+    pub first_id: usize,
+}
+
 /// Lexes, parses and translates `source`. Any error-severity diagnostic
 /// makes it `Err` with every diagnostic found (warnings included).
 pub fn translate(source: &str) -> Result<Translation, Vec<Diagnostic>> {
+    translate_at(source, Origin::default())
+}
+
+/// [`translate`] for a text placed at `at`: every span (of the diagnostics
+/// and of the source map) is `at.offset` bytes on, and span ids start at
+/// `at.first_id`, so the entries of a session never share an id.
+pub fn translate_at(source: &str, at: Origin) -> Result<Translation, Vec<Diagnostic>> {
     let (ast, mut diags) = parse(source);
     let globals = globals::analyse(&ast, source);
     diags.extend(globals.warnings.iter().cloned());
     diags.sort_by_key(|d| (d.span.start, d.span.end));
-    let diags = crate::diagnostic::cap(diags);
+    let mut diags = crate::diagnostic::cap(diags);
+    for d in &mut diags {
+        d.shift(at.offset);
+    }
     if diags.iter().any(Diagnostic::is_error) {
         return Err(diags);
     }
-    let (rhai, map) = emit(source, &ast, &globals);
+    let (rhai, mut map) = emit_at(source, &ast, &globals, at.first_id);
+    map.shift(at.offset);
     Ok(Translation {
         rhai,
         map,
@@ -49,6 +68,11 @@ pub fn translate(source: &str) -> Result<Translation, Vec<Diagnostic>> {
 /// Emits the Rhai for an already parsed script (errors or not: it never
 /// panics, but the output of an erroneous tree is not meant to run).
 pub fn emit(source: &str, ast: &Ast, globals: &Globals) -> (String, SourceMap) {
+    emit_at(source, ast, globals, 0)
+}
+
+/// [`emit`] with span ids from `first_id` on.
+fn emit_at(source: &str, ast: &Ast, globals: &Globals, first_id: usize) -> (String, SourceMap) {
     let all = lex(source).tokens;
     let mut e = Emitter {
         src: source,
@@ -56,7 +80,7 @@ pub fn emit(source: &str, ast: &Ast, globals: &Globals) -> (String, SourceMap) {
         next_tok: 0,
         out: Generated::for_source(source),
         cursor: 0,
-        map: SourceMap::default(),
+        map: SourceMap::starting_at(first_id),
         globals,
         last_code: None,
         repeated: 0,
