@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use crate::diagnostics;
 use crate::engine::{Limits, PmoEngine};
-use crate::session::Session;
+use crate::session::{RunFailure, Session};
 
 pub use crate::summary::{AxisSummary, DdaSummary, MoveSummary, Summary};
 
@@ -26,6 +26,8 @@ pub struct CompileOptions {
 pub struct CompileOutput {
     pub program: PulseProgram,
     pub warnings: Vec<Diagnostic>,
+    /// What the script printed (`print`, `debug`), line by line.
+    pub printed: Vec<String>,
     /// The simulator's parameters with the card block's overrides.
     pub sim: crate::sim::SimParams,
     /// The card's I/O base address the script set (`base`), checked.
@@ -33,7 +35,7 @@ pub struct CompileOutput {
 }
 
 /// Compiles `source` with a fresh engine (see [`compile_with`] to reuse one).
-pub fn compile(source: &str, options: &CompileOptions) -> Result<CompileOutput, Vec<Diagnostic>> {
+pub fn compile(source: &str, options: &CompileOptions) -> Result<CompileOutput, RunFailure> {
     compile_with(&PmoEngine::new(), source, options)
 }
 
@@ -42,29 +44,36 @@ pub fn compile_with(
     engine: &PmoEngine,
     source: &str,
     options: &CompileOptions,
-) -> Result<CompileOutput, Vec<Diagnostic>> {
+) -> Result<CompileOutput, RunFailure> {
     let mut engine = engine.clone();
     if let Some(l) = options.limits {
         engine.limits = l;
     }
     let mut session = Session::new(&engine);
     let out = session.run(source)?;
-    let whole = pmo_lang::Span::new(0, source.len().min(1));
     let (sim, base) = {
         let s = session.state().lock();
         (s.sim.clone(), s.base)
     };
+    let failure = |diagnostics| RunFailure {
+        diagnostics,
+        printed: out.printed.clone(),
+        entry: out.entry,
+    };
+    let transcript = pmo_lang::Transcript::default();
+    let first = source.chars().next().map_or(0, char::len_utf8);
     let mut program = session.finish().map_err(|e| {
-        vec![diagnostics::from_script_error(
+        failure(vec![diagnostics::from_script_error(
             &e,
-            &pmo_lang::SourceMap::default(),
-            whole,
-        )]
+            &transcript,
+            pmo_lang::Span::new(0, first),
+        )])
     })?;
     program.header.source_hash = options.source_hash.clone();
     Ok(CompileOutput {
         program,
         warnings: out.warnings,
+        printed: out.printed,
         sim,
         base,
     })

@@ -2,19 +2,50 @@
 //! [`ScriptError`] points at its statement through the span id; Rhai's own
 //! errors (parse errors, undefined names, sandbox limits) carry a position in
 //! the generated code, which the [`SourceMap`] turns back into a user span.
+//! In a session the code that failed may be a function an earlier entry
+//! defined: [`Maps`] reads each position through the map of its entry.
 //! Every code and its wording come from [`pmo_lang::codes`]. Messages made
 //! here pass through [`readable`]: no generated `__` name, no 300-digit number.
 
 use pmo_lang::codes::{self, ErrorCode};
 use pmo_lang::user_words::{short_numbers, user_words};
-use pmo_lang::{Diagnostic, SourceMap, Span};
+use pmo_lang::{Diagnostic, SourceMap, Span, Transcript};
 use rhai::{EvalAltResult, ParseError, ParseErrorType, Position};
+use std::collections::HashMap;
 
 use crate::engine::{Limits, ScriptError};
 
+/// The source maps a failure is read through: the session's transcript
+/// (every span id), the entry whose code the position is in, and the entry
+/// that defined each function (Rhai positions inside a function are in the
+/// generated code of the entry that defined it).
+#[derive(Debug, Clone, Copy)]
+pub struct Maps<'a> {
+    pub transcript: &'a Transcript,
+    /// Index of the entry being run.
+    pub entry: usize,
+    /// Function name → index of the entry that defined it last.
+    pub functions: &'a HashMap<String, usize>,
+}
+
+impl<'a> Maps<'a> {
+    fn map(&self) -> Option<&'a SourceMap> {
+        self.transcript.entries().get(self.entry).map(|e| &e.map)
+    }
+
+    /// The maps for the body of function `name`.
+    fn in_function(self, name: &str) -> Self {
+        Maps {
+            entry: self.functions.get(name).copied().unwrap_or(self.entry),
+            ..self
+        }
+    }
+}
+
 /// The user span of a Rhai position, if it has one.
-fn user_span(pos: Position, map: &SourceMap) -> Option<Span> {
-    map.user_span(pos.line()?, pos.position().unwrap_or(1))
+fn user_span(pos: Position, maps: &Maps) -> Option<Span> {
+    maps.map()?
+        .user_span(pos.line()?, pos.position().unwrap_or(1))
 }
 
 /// Text from Rhai or the motion maths, in the user's words.
@@ -29,9 +60,13 @@ fn diag(code: &ErrorCode, span: Span, args: &[&str]) -> Diagnostic {
     Diagnostic::new(code, span, &args)
 }
 
-/// A pmo function's error: at its span id, else at `fallback`.
-pub fn from_script_error(e: &ScriptError, map: &SourceMap, fallback: Span) -> Diagnostic {
-    let span = e.span_id.and_then(|id| map.span(id)).unwrap_or(fallback);
+/// A pmo function's error: at its span id (of any entry of `transcript`),
+/// else at `fallback`.
+pub fn from_script_error(e: &ScriptError, transcript: &Transcript, fallback: Span) -> Diagnostic {
+    let span = e
+        .span_id
+        .and_then(|id| transcript.span(id))
+        .unwrap_or(fallback);
     Diagnostic {
         code: e.code.code,
         severity: e.code.severity,
@@ -43,10 +78,11 @@ pub fn from_script_error(e: &ScriptError, map: &SourceMap, fallback: Span) -> Di
 }
 
 /// Any error of running the generated code.
-pub fn from_eval(e: &EvalAltResult, map: &SourceMap, limits: &Limits, whole: Span) -> Diagnostic {
-    let at = |pos: Position| user_span(pos, map).unwrap_or(whole);
+pub fn from_eval(e: &EvalAltResult, maps: &Maps, limits: &Limits, whole: Span) -> Diagnostic {
+    let at = |pos: Position| user_span(pos, maps).unwrap_or(whole);
     if let Some(se) = ScriptError::from_rhai(e) {
-        return from_script_error(&se, map, innermost_span(e, map).unwrap_or(whole));
+        let fallback = innermost_span(e, maps).unwrap_or(whole);
+        return from_script_error(&se, maps.transcript, fallback);
     }
     let text = |e: &EvalAltResult| {
         let s = e.to_string();
@@ -56,8 +92,8 @@ pub fn from_eval(e: &EvalAltResult, map: &SourceMap, limits: &Limits, whole: Spa
         }
     };
     match e {
-        EvalAltResult::ErrorInFunctionCall(_, _, inner, pos) => {
-            let d = from_eval(inner, map, limits, at(*pos));
+        EvalAltResult::ErrorInFunctionCall(name, _, inner, pos) => {
+            let d = from_eval(inner, &maps.in_function(name), limits, at(*pos));
             if inner.position().is_none() {
                 Diagnostic {
                     span: at(*pos),
@@ -127,18 +163,21 @@ pub fn from_eval(e: &EvalAltResult, map: &SourceMap, limits: &Limits, whole: Spa
 }
 
 /// The position of the innermost call in a chain of function-call errors.
-fn innermost_span(e: &EvalAltResult, map: &SourceMap) -> Option<Span> {
+fn innermost_span(e: &EvalAltResult, maps: &Maps) -> Option<Span> {
     match e {
-        EvalAltResult::ErrorInFunctionCall(_, _, inner, pos) => {
-            innermost_span(inner, map).or_else(|| user_span(*pos, map))
+        EvalAltResult::ErrorInFunctionCall(name, _, inner, pos) => {
+            innermost_span(inner, &maps.in_function(name)).or_else(|| user_span(*pos, maps))
         }
-        other => user_span(other.position(), map),
+        other => user_span(other.position(), maps),
     }
 }
 
 /// What Rhai found at `pos` of the generated code, quoted: the word or
 /// symbol there (`` `=` ``), "the end of the file", or "something else".
-fn found_at(pos: Position, map: &SourceMap) -> String {
+fn found_at(pos: Position, maps: &Maps) -> String {
+    let Some(map) = maps.map() else {
+        return "something else".into();
+    };
     let at = pos
         .line()
         .and_then(|line| map.generated_offset(line, pos.position().unwrap_or(1)));
@@ -163,13 +202,13 @@ fn found_at(pos: Position, map: &SourceMap) -> String {
 
 /// A Rhai parse error of the generated code (lang catches most syntax
 /// errors first; what remains is plain-Rhai syntax lang passes through).
-pub fn from_parse(e: &ParseError, map: &SourceMap, limits: &Limits, whole: Span) -> Diagnostic {
-    let span = user_span(e.1, map).unwrap_or(whole);
+pub fn from_parse(e: &ParseError, maps: &Maps, limits: &Limits, whole: Span) -> Diagnostic {
+    let span = user_span(e.1, maps).unwrap_or(whole);
     match &*e.0 {
         ParseErrorType::MissingToken(token, what) => diag(
             &codes::EXPECTED,
             span,
-            &[&format!("`{token}`"), &found_at(e.1, map), what],
+            &[&format!("`{token}`"), &found_at(e.1, maps), what],
         ),
         ParseErrorType::ExprTooDeep => diag(
             &codes::DATA_TOO_LARGE,

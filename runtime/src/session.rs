@@ -9,19 +9,25 @@
 //! an embedder's thread may have; on its own stack the limits are always
 //! reached first, whatever thread calls.
 //!
+//! Every text run is appended to the session's transcript (see
+//! [`pmo_lang::transcript`]); all diagnostics are spans into it, so an error
+//! inside a function an earlier run defined points into that earlier text.
+//!
 //! A failed statement leaves the session as it was: the variables, the
 //! functions and the robot/card settings are restored, and a move that fails
 //! appends nothing (the motion compiler only commits whole moves). One gap
 //! remains: a statement that completes a move and then fails keeps that move
 //! (the motion compiler cannot be cloned to checkpoint it).
 
+use std::collections::HashMap;
+
 use pmo_lang::codes;
-use pmo_lang::{Diagnostic, Span};
+use pmo_lang::{Diagnostic, Span, Transcript, Translation};
 use pmo_stdlib::program::PulseProgram;
 use rhai::{AST, Dynamic, Engine, Scope};
 
-use crate::diagnostics;
-use crate::engine::{Budget, PmoEngine, ScriptError, StateHandle};
+use crate::diagnostics::{self, Maps};
+use crate::engine::{Budget, PmoEngine, Printed, ScriptError, StateHandle};
 
 /// The stack a script runs on: twice what the deepest script the default
 /// limits allow needs in a debug build (64 calls, each 32 expressions deep).
@@ -33,7 +39,23 @@ pub const SCRIPT_STACK: usize = 64 << 20;
 pub struct RunOutput {
     /// The value of the last statement.
     pub value: Dynamic,
+    /// Spans into [`Session::transcript`].
     pub warnings: Vec<Diagnostic>,
+    /// What the script printed, line by line (see [`crate::engine::printed`]).
+    pub printed: Vec<String>,
+    /// Where this run's text is in [`Session::transcript`].
+    pub entry: Span,
+}
+
+/// Why a [`Session::run`] failed, and what the script printed before.
+#[derive(Debug, Clone)]
+pub struct RunFailure {
+    /// Errors (and the warnings found with them), spans into
+    /// [`Session::transcript`].
+    pub diagnostics: Vec<Diagnostic>,
+    pub printed: Vec<String>,
+    /// Where this run's text is in [`Session::transcript`].
+    pub entry: Span,
 }
 
 pub struct Session {
@@ -41,22 +63,31 @@ pub struct Session {
     engine: Engine,
     budget: Budget,
     state: StateHandle,
+    printed: Printed,
     scope: Scope<'static>,
     /// Every function defined so far.
     functions: AST,
+    /// Every text run so far, failed ones too, with their source maps.
+    transcript: Transcript,
+    /// Function name → the transcript entry that defined it last.
+    defined_in: HashMap<String, usize>,
 }
 
 impl Session {
     pub fn new(factory: &PmoEngine) -> Self {
         let state = StateHandle::default();
         let budget = Budget::new(factory.limits);
+        let printed = Printed::default();
         Session {
-            engine: factory.instance_with(state.clone(), &budget),
+            engine: factory.instance_printing(state.clone(), &budget, &printed),
             budget,
             factory: factory.clone(),
             state,
+            printed,
             scope: Scope::new(),
             functions: AST::empty(),
+            transcript: Transcript::default(),
+            defined_in: HashMap::new(),
         }
     }
 
@@ -65,32 +96,74 @@ impl Session {
         &self.state
     }
 
-    /// Translates and runs `source` (one statement or a whole file); on
-    /// error, diagnostics with spans into `source` and the session unchanged.
-    pub fn run(&mut self, source: &str) -> Result<RunOutput, Vec<Diagnostic>> {
-        let whole = Span::new(0, source.len().min(1));
-        let internal = |what: &str| vec![Diagnostic::new(&codes::INTERNAL, whole, &[what])];
-        std::thread::scope(|scope| {
-            let thread = std::thread::Builder::new()
-                .name("pmo-script".into())
-                .stack_size(SCRIPT_STACK)
-                .spawn_scoped(scope, || self.run_here(source, whole))
-                .map_err(|e| internal(&format!("cannot start the script's thread: {e}")))?;
-            thread
-                .join()
-                .unwrap_or_else(|_| Err(internal("the script's thread panicked")))
-        })
+    /// Every text [`Session::run`] was given, in order: the spans of all
+    /// diagnostics point into it. After one run of a file, the file.
+    pub fn transcript(&self) -> &str {
+        self.transcript.text()
     }
 
-    /// [`Session::run`] on the current thread.
-    fn run_here(&mut self, source: &str, whole: Span) -> Result<RunOutput, Vec<Diagnostic>> {
+    /// Appends `source` (one statement or a whole file) to the transcript,
+    /// translates and runs it. On error the session is as it was, except
+    /// that the transcript keeps the failed text (its diagnostics point there).
+    pub fn run(&mut self, source: &str) -> Result<RunOutput, RunFailure> {
+        let translated = self.transcript.translate(source);
+        let index = self.transcript.entries().len() - 1;
+        let entry = self.transcript.entries()[index].span;
+        let first = source.chars().next().map_or(0, char::len_utf8);
+        let whole = Span::new(entry.start, entry.start + first);
+        let internal = |what: &str| vec![Diagnostic::new(&codes::INTERNAL, whole, &[what])];
+        let result = translated.and_then(|t| {
+            std::thread::scope(|scope| {
+                let thread = std::thread::Builder::new()
+                    .name("pmo-script".into())
+                    .stack_size(SCRIPT_STACK)
+                    .spawn_scoped(scope, || self.run_here(t, index, whole))
+                    .map_err(|e| internal(&format!("cannot start the script's thread: {e}")))?;
+                thread
+                    .join()
+                    .unwrap_or_else(|_| Err(internal("the script's thread panicked")))
+            })
+        });
+        let printed = self.printed.take();
+        match result {
+            Ok((value, warnings)) => Ok(RunOutput {
+                value,
+                warnings,
+                printed,
+                entry,
+            }),
+            Err(diagnostics) => Err(RunFailure {
+                diagnostics,
+                printed,
+                entry,
+            }),
+        }
+    }
+
+    /// Runs translation `t` of transcript entry `index` on the current thread.
+    fn run_here(
+        &mut self,
+        t: Translation,
+        index: usize,
+        whole: Span,
+    ) -> Result<(Dynamic, Vec<Diagnostic>), Vec<Diagnostic>> {
         self.budget.restart();
-        let t = pmo_lang::translate(source)?;
         let limits = self.factory.limits;
+        let mut defined_in = self.defined_in.clone();
         let ast = self
             .engine
             .compile_with_scope(&self.scope, &t.rhai)
-            .map_err(|e| vec![diagnostics::from_parse(&e, &t.map, &limits, whole)])?;
+            .map_err(|e| {
+                let maps = Maps {
+                    transcript: &self.transcript,
+                    entry: index,
+                    functions: &self.defined_in,
+                };
+                vec![diagnostics::from_parse(&e, &maps, &limits, whole)]
+            })?;
+        for f in ast.iter_functions() {
+            defined_in.insert(f.name.to_string(), index);
+        }
         let ast = self.functions.merge(&ast);
         let scope_before = self.scope.clone();
         let settings_before = self.state.lock().settings_clone();
@@ -100,21 +173,29 @@ impl Session {
         let result = self
             .engine
             .eval_ast_with_scope::<Dynamic>(&mut self.scope, &ast)
-            .map_err(|e| diagnostics::from_eval(&e, &t.map, &limits, whole))
+            .map_err(|e| {
+                let maps = Maps {
+                    transcript: &self.transcript,
+                    entry: index,
+                    functions: &defined_in,
+                };
+                diagnostics::from_eval(&e, &maps, &limits, whole)
+            })
             // A built-in that swallows its callback's errors may have let the
             // script end after the budget was spent.
             .and_then(|value| match self.budget.spent() {
-                Some(e) => Err(diagnostics::from_script_error(&e, &t.map, whole)),
+                Some(e) => Err(diagnostics::from_script_error(&e, &self.transcript, whole)),
                 None => Ok(value),
             });
         match result {
             Ok(value) => {
                 self.functions = ast.clone_functions_only();
+                self.defined_in = defined_in;
                 let mut warnings = t.warnings;
-                if let Some(w) = self.dda_warning(&t.map) {
+                if let Some(w) = self.dda_warning() {
                     warnings.push(w);
                 }
-                Ok(RunOutput { value, warnings })
+                Ok((value, warnings))
             }
             Err(d) => {
                 self.scope = scope_before;
@@ -127,7 +208,7 @@ impl Session {
     }
 
     /// E0802 when the `dda` just set is not a whole number of card ticks.
-    fn dda_warning(&self, map: &pmo_lang::SourceMap) -> Option<Diagnostic> {
+    fn dda_warning(&self) -> Option<Diagnostic> {
         let mut s = self.state.lock();
         let id = s.dda_id.take()?;
         let clock = pmo_stdlib::dda::DdaClock::new(s.card.tick, s.card.requested_period).ok()?;
@@ -135,7 +216,7 @@ impl Session {
             return None;
         }
         let ms = |v: f64| format!("{:.4} ms", v * 1e3);
-        let span = map.span(usize::try_from(id).ok()?)?;
+        let span = self.transcript.span(usize::try_from(id).ok()?)?;
         Some(Diagnostic::new(
             &codes::DDA_NOT_MULTIPLE,
             span,

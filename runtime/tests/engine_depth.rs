@@ -11,7 +11,8 @@ fn first_code_on(stack: usize, src: String) -> String {
         .stack_size(stack)
         .spawn(move || match compile(&src, &CompileOptions::default()) {
             Ok(_) => "ok".to_string(),
-            Err(d) => {
+            Err(f) => {
+                let d = f.diagnostics;
                 assert!(d[0].span.end <= src.len(), "{d:?}");
                 d[0].code.to_string()
             }

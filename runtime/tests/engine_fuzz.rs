@@ -101,8 +101,8 @@ fn options() -> CompileOptions {
 fn check(src: &str) {
     let r = std::panic::catch_unwind(|| compile(src, &options()));
     assert!(r.is_ok(), "panicked on {src:?}");
-    if let Ok(Err(diags)) = r {
-        for d in diags {
+    if let Ok(Err(f)) = r {
+        for d in f.diagnostics {
             assert!(
                 d.span.start <= d.span.end && d.span.end <= src.len().max(1),
                 "{d:?} for {src:?}"

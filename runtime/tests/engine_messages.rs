@@ -11,7 +11,9 @@ fn a_joint_range_error_names_the_settings_of_the_configuration_that_fits() {
 }
 robot puma560 { elbow down; arm right; joint 2 { min -131 deg; max -130 deg; } }
 goto (-149.09 mm, 150 mm, 350 mm);";
-    let d = compile(src, &CompileOptions::default()).unwrap_err();
+    let d = compile(src, &CompileOptions::default())
+        .unwrap_err()
+        .diagnostics;
     assert_eq!(d[0].code, "E0602");
     let help = d[0].help.clone().unwrap_or_default();
     assert!(

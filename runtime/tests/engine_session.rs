@@ -23,7 +23,7 @@ fn variables_functions_and_paths_persist() {
     let cycles = s.program().unwrap().cycles();
     assert!(cycles > 0);
     // The robot is now at p.end: moving p again does not start where it is.
-    let e = s.run("move p cruise;").unwrap_err();
+    let e = s.run("move p cruise;").unwrap_err().diagnostics;
     assert_eq!(e[0].code, "E0703");
     assert_eq!(s.program().unwrap().cycles(), cycles);
 }
@@ -34,7 +34,8 @@ fn a_failed_statement_leaves_the_session_as_it_was() {
     s.run("let a = 1; robot puma560 { elbow down; }").unwrap();
     let e = s
         .run("a = 5; robot puma560 { elbow up; } let b = a + 2 s;")
-        .unwrap_err();
+        .unwrap_err()
+        .diagnostics;
     assert_eq!(e[0].code, "E0306");
     assert_eq!(s.run("a").unwrap().value.as_int().unwrap(), 1);
     assert!(s.run("b").is_err());
@@ -48,7 +49,7 @@ fn a_failed_statement_leaves_the_session_as_it_was() {
 #[test]
 fn the_sandbox_has_no_files() {
     let mut s = Session::new(&PmoEngine::new());
-    let e = s.run(r#"import "std" as m;"#).unwrap_err();
+    let e = s.run(r#"import "std" as m;"#).unwrap_err().diagnostics;
     assert!(e[0].code == "E0907" || e[0].code == "E0901", "{e:?}");
 }
 
@@ -60,7 +61,8 @@ fn a_statement_that_moves_then_fails_leaves_no_cycles() {
     // The goto completes, then the unit error fails the statement.
     let e = s
         .run("goto (450 mm, 300 mm); let x = 1 mm + 1 s;")
-        .unwrap_err();
+        .unwrap_err()
+        .diagnostics;
     assert_eq!(e[0].code, "E0306");
     let after = s.program().unwrap();
     assert_eq!(after.cycles(), before.cycles());

@@ -16,7 +16,8 @@ fn codes_with(src: &str, limits: Limits) -> Vec<String> {
         },
     ) {
         Ok(_) => vec![],
-        Err(d) => {
+        Err(f) => {
+            let d = f.diagnostics;
             for x in &d {
                 assert!(x.span.end <= src.len().max(1), "{x:?}");
             }
@@ -123,6 +124,6 @@ fn a_session_refills_the_budget_at_every_run() {
     let e = s
         .run("let n = 0; for i in 0..100000 { n += 1; }")
         .unwrap_err();
-    assert_eq!(e[0].code, "E0902");
+    assert_eq!(e.diagnostics[0].code, "E0902");
     s.run("let m = 1;").unwrap();
 }

@@ -138,7 +138,8 @@ fn reference_code_blocks_compile_as_annotated() {
             continue;
         };
         match (b.value("error"), b.value("warning"), result) {
-            (Some(code), _, Err(diags)) => {
+            (Some(code), _, Err(failure)) => {
+                let diags = failure.diagnostics;
                 broken += 1;
                 let errors: Vec<_> = diags.iter().filter(|d| d.is_error()).collect();
                 if errors.is_empty() || errors.iter().any(|d| d.code != code) {
@@ -164,7 +165,8 @@ fn reference_code_blocks_compile_as_annotated() {
             (Some(code), _, Ok(_)) => {
                 failures.push(format!("{at}: expected {code}, compiled"));
             }
-            (None, warning, Err(diags)) => {
+            (None, warning, Err(failure)) => {
+                let diags = failure.diagnostics;
                 let got: Vec<_> = diags.iter().map(|d| first_line(&source, d)).collect();
                 failures.push(format!("{at}: expected to compile, got {got:?}"));
                 let _ = warning;

@@ -48,11 +48,11 @@ fn rhai_errors_about_generated_code_name_no_generated_function() {
     ];
     let mut failures = Vec::new();
     for source in scripts {
-        let Err(diags) = compile(source, &CompileOptions::default()) else {
+        let Err(failure) = compile(source, &CompileOptions::default()) else {
             failures.push(format!("{source}: compiled"));
             continue;
         };
-        for d in &diags {
+        for d in &failure.diagnostics {
             // Rhai's "expected `,`" says what it found instead
             if d.code == "E0201" && !d.message.ends_with("found `=`") {
                 failures.push(format!("{source}: {}", d.message));
@@ -96,7 +96,7 @@ fn broken_scripts_give_pinned_diagnostics() {
                 failures.push(format!("{name}: compiled without error"));
                 continue;
             }
-            Ok(Err(d)) => d,
+            Ok(Err(f)) => f.diagnostics,
         };
         if elapsed > Duration::from_secs(20) {
             failures.push(format!("{name}: took {elapsed:?}"));

@@ -80,10 +80,10 @@ fn examples_compile_to_the_pinned_figures() {
         let source = std::fs::read_to_string(&path).unwrap();
         let out = match compile(&source, &CompileOptions::default()) {
             Ok(o) => o,
-            Err(d) => {
+            Err(f) => {
                 failures.push(format!(
                     "{name}: {}",
-                    pmo_lang::render::render(&d, name, &source, false)
+                    pmo_lang::render::render(&f.diagnostics, name, &source, false)
                 ));
                 continue;
             }

@@ -22,7 +22,7 @@ fn nesting_at_the_limit_compiles_or_fails_located_on_a_2mb_stack() {
             .stack_size(2 << 20)
             .spawn(move || match compile(&source, &CompileOptions::default()) {
                 Ok(_) => Vec::new(),
-                Err(d) => d.iter().map(|d| d.code).collect(),
+                Err(f) => f.diagnostics.iter().map(|d| d.code).collect(),
             })
             .unwrap()
             .join();

@@ -26,6 +26,10 @@ pub use ast::*;
 pub use motion::STATEMENT_WORDS;
 use pmo_stdlib::units::Dim;
 
+/// Names pmo gives values the script reads but never defines: `here` (the
+/// wrist centre where the robot is) and `joints` (its joint angles).
+pub const VALUES_AT_HAND: &[&str] = &["here", "joints"];
+
 /// How deep brackets and blocks may nest (`(`, `[`, `{`, `#{`, points,
 /// `path` bodies, all counted together). The parser, the globals analysis
 /// and translation recurse once per level; this bound, checked before each

@@ -11,8 +11,8 @@ use pmo_runtime::compile::{CompileOptions, compile};
 
 fuzz_target!(|data: &[u8]| {
     let source = String::from_utf8_lossy(data);
-    if let Err(diagnostics) = compile(&source, &CompileOptions::default()) {
-        for d in diagnostics {
+    if let Err(failure) = compile(&source, &CompileOptions::default()) {
+        for d in failure.diagnostics {
             assert!(d.span.end <= source.len(), "span outside the input: {d:?}");
             assert!(source.is_char_boundary(d.span.start) && source.is_char_boundary(d.span.end));
         }

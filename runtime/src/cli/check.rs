@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::{EXIT_SCRIPT, EXIT_USAGE, Output, display_name, read_source, render};
+use super::{EXIT_SCRIPT, EXIT_USAGE, Output, display_name, read_source, render, show_printed};
 use crate::compile::{CompileOptions, compile};
 use crate::engine::Limits;
 
@@ -17,8 +17,14 @@ pub fn run(path: &Path, json: bool, limits: &Limits, out: &mut Output) -> i32 {
             ..CompileOptions::default()
         },
     ) {
-        Ok(c) => (c.warnings, 0),
-        Err(d) => (d, EXIT_SCRIPT),
+        Ok(c) => {
+            show_printed(&c.printed, out);
+            (c.warnings, 0)
+        }
+        Err(f) => {
+            show_printed(&f.printed, out);
+            (f.diagnostics, EXIT_SCRIPT)
+        }
     };
     let name = display_name(path);
     if json {

@@ -271,12 +271,23 @@ pub(crate) fn compile_file(
     };
     match crate::compile::compile(&source, &options) {
         Ok(c) => {
+            show_printed(&c.printed, out);
             render(&c.warnings, path, &source, out);
             Ok((source, c))
         }
-        Err(diags) => {
-            render(&diags, path, &source, out);
+        Err(f) => {
+            show_printed(&f.printed, out);
+            render(&f.diagnostics, path, &source, out);
             Err(EXIT_SCRIPT)
         }
+    }
+}
+
+/// What the script printed, on stderr before its diagnostics: standard
+/// output carries only the command's own result (a program, JSON).
+pub(crate) fn show_printed(lines: &[String], out: &mut Output) {
+    for line in lines {
+        out.stderr.push_str(line);
+        out.stderr.push('\n');
     }
 }

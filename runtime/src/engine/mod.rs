@@ -25,11 +25,13 @@ macro_rules! reg {
     };
 }
 
+mod at_hand;
 pub mod budget;
 pub mod error;
 pub mod memory;
 mod motion;
 pub mod path;
+pub mod printed;
 pub mod quantity;
 mod sandbox;
 pub mod settings;
@@ -42,9 +44,11 @@ use std::time::Duration;
 use rhai::packages::{Package, StandardPackage};
 use rhai::{Engine, Module, OptimizationLevel, Shared};
 
+pub use at_hand::VALUES_AT_HAND;
 pub use budget::Budget;
 pub use error::ScriptError;
 pub use motion::PROFILES;
+pub use printed::Printed;
 pub use state::{MotionState, StateHandle};
 
 /// Bounds on what a script may use. A zero (or `None`) means no bound.
@@ -140,8 +144,22 @@ impl PmoEngine {
     }
 
     /// A Rhai engine acting on `state` that spends `budget` (a session
-    /// restarts it at every run).
+    /// restarts it at every run); what the script prints is dropped.
     pub fn instance_with(&self, state: StateHandle, budget: &Budget) -> Engine {
+        let mut e = self.instance_printing(state, budget, &Printed::default());
+        e.on_print(|_| {});
+        e.on_debug(|_, _, _| {});
+        e
+    }
+
+    /// [`Self::instance_with`] whose `print` and `debug` lines go to
+    /// `printed` (`debug` lines marked with [`printed::DEBUG_PREFIX`]).
+    pub fn instance_printing(
+        &self,
+        state: StateHandle,
+        budget: &Budget,
+        printed: &Printed,
+    ) -> Engine {
         let mut e = Engine::new_raw();
         e.register_global_module(self.modules.std.clone());
         e.register_global_module(self.modules.api.clone());
@@ -161,9 +179,14 @@ impl PmoEngine {
         let budget = budget.clone();
         e.on_progress(move |_| budget.tick());
         e.set_default_tag(rhai::Dynamic::from(StateHandle(state.0, self.limits)));
-        // `print`/`debug` go nowhere by default: a script has no terminal.
-        e.on_print(|_| {});
-        e.on_debug(|_, _, _| {});
+        // `on_var` is marked deprecated only as "volatile"; it is the one
+        // hook that resolves a name in every scope (functions, closures).
+        #[allow(deprecated)]
+        e.on_var(at_hand::resolve);
+        let out = printed.clone();
+        e.on_print(move |text| out.push(text));
+        let out = printed.clone();
+        e.on_debug(move |text, _, _| out.push(&format!("{}{text}", printed::DEBUG_PREFIX)));
         e
     }
 }
