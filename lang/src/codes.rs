@@ -119,6 +119,9 @@ codes! {
     TOO_MANY_DIAGNOSTICS = "E0215" "too-many-diagnostics" Error,
         "{0} more diagnostics not shown ({1} errors, {2} warnings)",
         help "fix the ones above and check again: a run of the same mistake often has one cause";
+    SETTING_ASSIGNMENT = "E0216" "setting-assignment" Error,
+        "expected {0} in this setting assignment, found {1}",
+        help "write it like `{2}`";
 
     // E03xx settings and units
     UNKNOWN_UNIT = "E0301" "unknown-unit" Error,
@@ -163,6 +166,9 @@ codes! {
     UNKNOWN_FUNCTION = "E0405" "unknown-function" Error,
         "no function `{0}` takes these arguments",
         help "{1}";
+    VALUE_AT_HAND = "E0406" "value-at-hand" Error,
+        "`{0}` is the {1}: it cannot be defined or assigned",
+        help "choose another name, for example `my_{0}`";
 
     // E05xx geometry (runtime)
     PATH_NOT_CONTINUOUS = "E0501" "path-not-continuous" Error,

@@ -109,10 +109,16 @@ fn visit_items(items: &[Item], scope: Option<&FnScope>, src: &str, acc: &mut Acc
                     }
                 }
                 MotionKind::Path(p) => visit_items(&p.body, scope, src, acc),
-                MotionKind::From(c) | MotionKind::Goto(c) | MotionKind::Wait(c) => {
-                    visit_code(c, scope, src, acc)
+                MotionKind::From(c)
+                | MotionKind::Goto(c)
+                | MotionKind::GotoBy(c)
+                | MotionKind::Wait(c) => visit_code(c, scope, src, acc),
+                MotionKind::Assign { setting, .. } => {
+                    if let SettingValue::Expr(c) = &setting.value {
+                        visit_code(c, scope, src, acc);
+                    }
                 }
-                MotionKind::Line { to, profile } => {
+                MotionKind::Line { to, profile, .. } => {
                     visit_code(to, scope, src, acc);
                     if let Some(p) = profile
                         && let ProfileArg::Expr(c) = &p.arg

@@ -11,8 +11,9 @@ use crate::globals::{self, Globals};
 use crate::hoist::Hoists;
 use crate::lexer::lex;
 use crate::parser::{
-    ArcShape, Ast, Code, Item, Motion, MotionKind, Piece, Profile, ProfileArg, SettingValue,
-    SettingsBlock, parse, settings::BLOCKS,
+    ArcShape, Ast, Code, Item, Motion, MotionKind, Piece, Profile, ProfileArg, Setting,
+    SettingValue, SettingsBlock, parse,
+    settings::{BLOCKS, BlockSpec},
 };
 use crate::source_map::SourceMap;
 use crate::span::Span;
@@ -324,8 +325,13 @@ impl Emitter<'_, '_> {
                 self.put(")", span);
                 self.semi(m.semi, span);
             }
-            MotionKind::Line { to, profile: None } => {
-                self.call_head(span, &format!("__path.__line({id}, "), to);
+            MotionKind::Line {
+                to,
+                profile: None,
+                relative,
+            } => {
+                let func = if *relative { "__line_by" } else { "__line" };
+                self.call_head(span, &format!("__path.{func}({id}, "), to);
                 self.code(to);
                 self.put(")", span);
                 self.semi(m.semi, span);
@@ -333,8 +339,10 @@ impl Emitter<'_, '_> {
             MotionKind::Line {
                 to,
                 profile: Some(profile),
+                relative,
             } => {
-                let head = format!("__move({id}, __segment_path({id}, \"line\", ");
+                let kind = if *relative { "line_by" } else { "line" };
+                let head = format!("__move({id}, __segment_path({id}, \"{kind}\", ");
                 self.call_head(span, &head, to);
                 self.code(to);
                 self.put(")", span);
@@ -372,11 +380,11 @@ impl Emitter<'_, '_> {
                 self.profile(profile, span);
                 self.semi(m.semi, span);
             }
-            MotionKind::Goto(c) | MotionKind::Wait(c) => {
-                let f = if matches!(m.kind, MotionKind::Goto(_)) {
-                    "__goto"
-                } else {
-                    "__wait"
+            MotionKind::Goto(c) | MotionKind::GotoBy(c) | MotionKind::Wait(c) => {
+                let f = match m.kind {
+                    MotionKind::Goto(_) => "__goto",
+                    MotionKind::GotoBy(_) => "__goto_by",
+                    _ => "__wait",
                 };
                 self.call_head(span, &format!("{f}({id}, "), c);
                 self.code(c);
@@ -389,6 +397,12 @@ impl Emitter<'_, '_> {
                     &format!("__home({id})"),
                 );
                 self.semi(m.semi, span);
+            }
+            MotionKind::Assign { keyword, setting } => {
+                if let Some(spec) = BLOCKS.iter().find(|s| s.keyword == keyword.text) {
+                    self.setting(spec, setting, id);
+                }
+                self.skip(span.end);
             }
         }
     }
@@ -426,41 +440,46 @@ impl Emitter<'_, '_> {
         self.replace(Span::new(span.start, b.open.span.end), &head);
         for s in &b.settings {
             let sid = self.map.add_span(s.span);
-            let head = match &s.group {
-                None => format!("{}({sid}, {}, ", spec.set_call, rhai_string(&s.key)),
-                Some((g, index)) => {
-                    let call = spec.group(&g.text).map_or("__set", |g| g.call);
-                    format!(
-                        "{call}({sid}, {}, {}, ",
-                        index.text(self.src),
-                        rhai_string(&s.key)
-                    )
-                }
-            };
-            self.gap(s.name.span.start);
-            self.put(&head, s.name.span);
-            match &s.value {
-                SettingValue::Expr(c) => {
-                    self.skip(c.span.start);
-                    self.code(c);
-                }
-                SettingValue::Word(w) => {
-                    self.skip(w.span.start);
-                    self.put(&rhai_string(&w.text), w.span);
-                    self.skip(w.span.end);
-                }
-                SettingValue::Flag => {
-                    self.skip(s.name.span.end);
-                    self.put("true", s.name.span);
-                }
-            }
-            self.put(")", s.span);
-            self.semi(s.semi, s.span);
+            self.setting(spec, s, sid);
         }
         if let Some(close) = b.close {
             self.skip(close.span.end);
         }
         self.skip(span.end);
+    }
+
+    /// One setting's call, `sid` its span id.
+    fn setting(&mut self, spec: &BlockSpec, s: &Setting, sid: usize) {
+        let head = match &s.group {
+            None => format!("{}({sid}, {}, ", spec.set_call, rhai_string(&s.key)),
+            Some((g, index)) => {
+                let call = spec.group(&g.text).map_or("__set", |g| g.call);
+                format!(
+                    "{call}({sid}, {}, {}, ",
+                    index.text(self.src),
+                    rhai_string(&s.key)
+                )
+            }
+        };
+        self.gap(s.name.span.start);
+        self.put(&head, s.name.span);
+        match &s.value {
+            SettingValue::Expr(c) => {
+                self.skip(c.span.start);
+                self.code(c);
+            }
+            SettingValue::Word(w) => {
+                self.skip(w.span.start);
+                self.put(&rhai_string(&w.text), w.span);
+                self.skip(w.span.end);
+            }
+            SettingValue::Flag => {
+                self.skip(s.name.span.end);
+                self.put("true", s.name.span);
+            }
+        }
+        self.put(")", s.span);
+        self.semi(s.semi, s.span);
     }
 }
 

@@ -99,10 +99,12 @@ pub enum MotionKind {
     Path(PathDecl),
     /// `from P;` inside a path
     From(Code),
-    /// `line to P;` inside a path, or `line to P PROFILE;` at the top level
+    /// `line to P;` inside a path, or `line to P PROFILE;` at the top level;
+    /// `line by D …` (`relative`): to where the path (or the robot) is, plus D.
     Line {
         to: Code,
         profile: Option<Profile>,
+        relative: bool,
     },
     /// `arc to P radius R cw;` … inside a path
     Arc {
@@ -114,8 +116,16 @@ pub enum MotionKind {
         profile: Profile,
     },
     Goto(Code),
+    /// `goto by D;`: joint increments (three angles) or a wrist-centre offset.
+    GotoBy(Code),
     Wait(Code),
     Home,
+    /// `card.dda = E;`, `card.axis(2).gain = E;`, `robot.joint(2).vmax = E;`:
+    /// one setting of the block `keyword` names, outside a block.
+    Assign {
+        keyword: Name,
+        setting: Setting,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]

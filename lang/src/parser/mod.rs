@@ -11,9 +11,11 @@
 //! skipped to its `;` (or the `}` that closes its block).
 
 pub mod ast;
+mod at_hand;
 mod code;
 mod motion;
 pub mod settings;
+mod settings_assign;
 mod settings_block;
 
 use crate::codes;
@@ -56,6 +58,7 @@ pub fn parse(source: &str) -> (Ast, Vec<Diagnostic>) {
         diags: lexed.diagnostics,
     };
     let items = p.items(Ctx::TOP);
+    p.diags.extend(at_hand::check(&p.tokens, source));
     let ast = Ast {
         items,
         span: Span::new(0, source.len()),

@@ -1,5 +1,6 @@
 //! Motion statements: `robot`, `card`, `path`, `from`, `line`, `arc`,
-//! `move`, `goto`, `wait`, `home`.
+//! `move`, `goto`, `wait`, `home`, and the assignment form of settings
+//! (`card.dda = E;`, see [`super::settings_assign`]).
 
 use super::{
     ArcShape, Code, Ctx, Motion, MotionKind, Name, Parser, PathDecl, Piece, Profile, ProfileArg,
@@ -55,6 +56,7 @@ pub(crate) enum Shape {
     Goto,
     Wait,
     Home,
+    Assign,
 }
 
 /// Can `t` start the expression after a statement word? (`wait -1 s;`
@@ -77,6 +79,7 @@ impl<'s> Parser<'s> {
         }
         let next = self.peek_at(1);
         let shape = match self.text(t) {
+            "robot" | "card" if self.assignment_ahead() => Shape::Assign,
             "robot" | "card"
                 if self.is_ident(next, None)
                     && self.peek_at(2).is_some_and(|t| t.kind == TokKind::LBrace) =>
@@ -90,7 +93,10 @@ impl<'s> Parser<'s> {
                 Shape::Path
             }
             "from" if ctx.in_path && next.is_some_and(starts_operand) => Shape::From,
-            "line" if self.is_ident(next, Some("to")) => Shape::Line,
+            // `line by`: two names side by side are never Rhai
+            "line" if self.is_ident(next, Some("to")) || self.is_ident(next, Some("by")) => {
+                Shape::Line
+            }
             "arc" if self.is_ident(next, Some("to")) => Shape::Arc,
             "move" if next.is_some_and(starts_operand) => {
                 if next.is_some_and(|n| n.kind == TokKind::LParen) && !self.word_after_parens(1) {
@@ -156,6 +162,22 @@ impl<'s> Parser<'s> {
             Shape::Line => self.line(ctx),
             Shape::Arc => self.arc(ctx),
             Shape::Move => self.move_(ctx),
+            // `goto by;` is a goto to a variable named `by`
+            Shape::Goto
+                if self.is_ident(self.peek_at(1), Some("by"))
+                    && self.peek_at(2).is_some_and(starts_operand) =>
+            {
+                self.bump();
+                let by = self.bump();
+                self.required(
+                    ctx,
+                    by,
+                    "joint increments or an offset",
+                    "for example `goto by (0 deg, 5 deg, 0 deg);` or `goto by (10 mm, 0 mm);`",
+                    &|_| false,
+                )
+                .map(MotionKind::GotoBy)
+            }
             Shape::Goto => {
                 let kw = self.bump();
                 self.required(
@@ -182,6 +204,7 @@ impl<'s> Parser<'s> {
                 self.bump();
                 Ok(MotionKind::Home)
             }
+            Shape::Assign => return Some(self.setting_assignment(start)),
         };
         let Ok(kind) = result else {
             self.recover();
@@ -205,6 +228,7 @@ impl<'s> Parser<'s> {
             Shape::Goto => "goto",
             Shape::Wait => "wait",
             Shape::Home => "home",
+            Shape::Assign => unreachable!("returned above"),
         };
         let end = self.prev_end();
         let semi = self.end_of_statement(what).ok()?;
@@ -238,7 +262,7 @@ impl<'s> Parser<'s> {
             );
             return Err(());
         }
-        if !matches!(self.text(kw), "move" | "to" | "radius" | "center") {
+        if !matches!(self.text(kw), "move" | "to" | "by" | "radius" | "center") {
             self.no_adjacent_operands(&code, kw)?;
         }
         Ok(code)
@@ -306,13 +330,16 @@ impl<'s> Parser<'s> {
     fn line(&mut self, ctx: Ctx) -> Result<MotionKind, ()> {
         let kw = self.bump();
         let to_kw = self.bump();
-        let to = self.required(
-            ctx,
-            to_kw,
-            "the end point",
-            "for example `line to (450 mm, 350 mm);`",
-            &|p| p.at_any_word(PROFILES),
-        )?;
+        let relative = self.text(to_kw) == "by";
+        let (what, help) = match (relative, ctx.in_path) {
+            (false, _) => ("the end point", "for example `line to (450 mm, 350 mm);`"),
+            (true, true) => ("an offset", "for example `line by (10 mm, 0 mm);`"),
+            (true, false) => (
+                "an offset",
+                "for example `line by (10 mm, 0 mm) speed 5 mm/s;`",
+            ),
+        };
+        let to = self.required(ctx, to_kw, what, help, &|p| p.at_any_word(PROFILES))?;
         if ctx.in_path {
             if self.at_any_word(PROFILES) {
                 let prof = self.profile(ctx, kw)?;
@@ -324,12 +351,17 @@ impl<'s> Parser<'s> {
             }
             // `line to P line to Q;`: no profile ends P, so a missing `;` shows here
             self.no_adjacent_operands(&to, kw)?;
-            return Ok(MotionKind::Line { to, profile: None });
+            return Ok(MotionKind::Line {
+                to,
+                profile: None,
+                relative,
+            });
         }
         let profile = self.profile_after(ctx, kw, &to)?;
         Ok(MotionKind::Line {
             to,
             profile: Some(profile),
+            relative,
         })
     }
 

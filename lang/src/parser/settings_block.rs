@@ -160,7 +160,13 @@ impl<'s> Parser<'s> {
         self.unknown_setting(t, spec.keyword, &names, elsewhere.map(|g| g.name));
     }
 
-    fn unknown_setting(&mut self, t: Tok, block: &str, names: &[&str], group: Option<&str>) {
+    pub(super) fn unknown_setting(
+        &mut self,
+        t: Tok,
+        block: &str,
+        names: &[&str],
+        group: Option<&str>,
+    ) {
         let word = self.text(t);
         let help = match (suggest::did_you_mean(word, names), group) {
             (Some(s), _) => format!("did you mean `{s}`?"),
@@ -244,7 +250,7 @@ impl<'s> Parser<'s> {
         })
     }
 
-    fn setting_expr(&mut self, spec: &SettingSpec, n: Tok) -> Result<SettingValue, ()> {
+    pub(super) fn setting_expr(&mut self, spec: &SettingSpec, n: Tok) -> Result<SettingValue, ()> {
         let code = self.code(VALUE_CTX, &|_| false);
         if code.is_empty() {
             self.error(
@@ -264,7 +270,12 @@ impl<'s> Parser<'s> {
         Ok(SettingValue::Expr(code))
     }
 
-    fn setting_word(&mut self, spec: &SettingSpec, n: Tok, words: &[&str]) -> Result<Name, ()> {
+    pub(super) fn setting_word(
+        &mut self,
+        spec: &SettingSpec,
+        n: Tok,
+        words: &[&str],
+    ) -> Result<Name, ()> {
         match self.peek() {
             Some(t) if t.kind == TokKind::Ident && words.contains(&self.text(t)) => {
                 self.bump();

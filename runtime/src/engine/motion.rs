@@ -1,4 +1,5 @@
-//! Motion statements: `__move`, `__goto`, `__wait`, `__home`, `__segment_path`.
+//! Motion statements: `__move`, `__goto`, `__goto_by`, `__wait`, `__home`,
+//! `__segment_path` (a top-level `line to P` or `line by D`).
 //!
 //! A `speed |s| ...` closure is evaluated from Rust through [`SpeedLaw`]:
 //! each sample calls the function pointer within the `__move` call's context
@@ -194,6 +195,35 @@ fn goto(s: &mut MotionState, target: &Dynamic) -> Result<(), ScriptError> {
     .map_err(|e| ScriptError::motion(&e.error))
 }
 
+/// `goto by D`: three angles are joint increments, a point an offset of
+/// the wrist centre (planar or in space, as points are).
+fn goto_by(s: &mut MotionState, by: &Dynamic) -> Result<(), ScriptError> {
+    let what = "the increment of `goto by`";
+    let expected = "joint increments (Δθ1, Δθ2, Δθ3) or a wrist-centre offset";
+    let p = by
+        .clone()
+        .try_cast::<ScriptPoint>()
+        .ok_or_else(|| type_mismatch(what, expected, &format!("a {}", short_type(by))))?;
+    if let Some(dq) = p.as_angles() {
+        let q = s.compiler()?.position();
+        let target = [q[0] + dq[0], q[1] + dq[1], q[2] + dq[2]];
+        return s
+            .compiler()?
+            .goto_joints(target)
+            .map(|_| ())
+            .map_err(|e| ScriptError::motion(&e.error));
+    }
+    if p.planar && p.coords[1..].iter().all(|c| c.dim == Dim::ANGLE) {
+        return Err(type_mismatch(what, expected, "two angles"));
+    }
+    let offset = p.resolve_offset(s)?;
+    let c = s.compiler()?;
+    let target = c.wrist_centre() + offset;
+    c.goto_point(&target)
+        .map(|_| ())
+        .map_err(|e| ScriptError::motion(&e.error))
+}
+
 pub fn register(m: &mut Module) {
     reg!(m, "__move", |ctx: NativeCallContext,
                        id: i64,
@@ -209,6 +239,12 @@ pub fn register(m: &mut Module) {
                        target: Dynamic|
      -> Res<()> {
         Ok(StateHandle::with(&ctx, |s| goto(s, &target)).map_err(|e| e.at(id))?)
+    });
+    reg!(m, "__goto_by", |ctx: NativeCallContext,
+                          id: i64,
+                          by: Dynamic|
+     -> Res<()> {
+        Ok(StateHandle::with(&ctx, |s| goto_by(s, &by)).map_err(|e| e.at(id))?)
     });
     reg!(m, "__wait", |ctx: NativeCallContext,
                        id: i64,
@@ -239,25 +275,33 @@ pub fn register(m: &mut Module) {
                                p: Dynamic|
      -> Res<ScriptPath> {
         Ok(StateHandle::with(&ctx, |s| {
-            if kind != "line" {
-                return Err(type_mismatch(
-                    "a one-segment move",
-                    "`line`",
-                    &format!("`{kind}`"),
-                ));
-            }
-            let end = p
+            let relative = match kind.as_str() {
+                "line" => false,
+                "line_by" => true,
+                _ => {
+                    return Err(type_mismatch(
+                        "a one-segment move",
+                        "`line`",
+                        &format!("`{kind}`"),
+                    ));
+                }
+            };
+            let what = if relative {
+                "the offset of `line by`"
+            } else {
+                "the end of `line to`"
+            };
+            let point = p
                 .clone()
                 .try_cast::<ScriptPoint>()
-                .ok_or_else(|| {
-                    type_mismatch(
-                        "the end of `line to`",
-                        "a point",
-                        &format!("a {}", short_type(&p)),
-                    )
-                })?
-                .resolve(s)?;
+                .ok_or_else(|| type_mismatch(what, "a point", &format!("a {}", short_type(&p))))?;
+            let end = if relative {
+                point.resolve_offset(s)?
+            } else {
+                point.resolve(s)?
+            };
             let start = s.compiler()?.wrist_centre();
+            let end = if relative { start + end } else { end };
             let mut b = PathBuilder::new(start);
             b.line_to(end).map_err(|e| ScriptError::motion(&e.into()))?;
             let path = b.build().map_err(|e| ScriptError::motion(&e.into()))?;

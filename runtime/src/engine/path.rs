@@ -69,6 +69,17 @@ impl ScriptPoint {
         Ok(Point::new(v[0], v[1], v[2]))
     }
 
+    /// The point as an offset from where something is, in metres: a planar
+    /// (Δy, Δz) moves in the robot's plane (Δx = 0).
+    pub fn resolve_offset(&self, state: &MotionState) -> Result<Point, ScriptError> {
+        let p = self.resolve(state)?;
+        Ok(if self.planar {
+            Point::new(0.0, p.y, p.z)
+        } else {
+            p
+        })
+    }
+
     /// Joint angles, if all three coordinates are angles (`home (90 deg, -90 deg, 180 deg)`).
     pub fn as_angles(&self) -> Option<[f64; 3]> {
         (!self.planar && self.coords.iter().all(|c| c.dim == Dim::ANGLE))
@@ -170,6 +181,30 @@ impl PathDraft {
             ))
         })
         .map_err(|e| e.at(id))?;
+        self.segment_to(id, end, spec)
+    }
+
+    /// `line by D;`: a line from where the path is to there plus D.
+    fn line_by(
+        &mut self,
+        ctx: &NativeCallContext,
+        id: i64,
+        by: &Dynamic,
+    ) -> Result<(), ScriptError> {
+        let offset = StateHandle::with(ctx, |s| {
+            point_arg(by, "the offset of `line by`")?.resolve_offset(s)
+        })
+        .map_err(|e| e.at(id))?;
+        let start = self.builder().map_err(|e| e.at(id))?.current();
+        self.segment_to(id, start + offset, None)
+    }
+
+    fn segment_to(
+        &mut self,
+        id: i64,
+        end: Point,
+        spec: Option<ArcSpec>,
+    ) -> Result<(), ScriptError> {
         let b = self.builder().map_err(|e| e.at(id))?;
         let r = match spec {
             None => b.line_to(end),
@@ -263,6 +298,13 @@ pub fn register(m: &mut Module) {
                        p: Dynamic|
      -> Res<()> {
         Ok(d.segment(&ctx, id, &p, |_| Ok(None))?)
+    });
+    reg!(m, "__line_by", |ctx: NativeCallContext,
+                          d: &mut PathDraft,
+                          id: i64,
+                          p: Dynamic|
+     -> Res<()> {
+        Ok(d.line_by(&ctx, id, &p)?)
     });
     reg!(m, "__arc_radius", |ctx: NativeCallContext,
                              d: &mut PathDraft,
