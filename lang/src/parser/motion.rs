@@ -167,11 +167,11 @@ impl<'s> Parser<'s> {
                 if self.is_ident(self.peek_at(1), Some("by"))
                     && self.peek_at(2).is_some_and(starts_operand) =>
             {
-                self.bump();
-                let by = self.bump();
+                let kw = self.bump();
+                self.bump(); // by
                 self.required(
                     ctx,
-                    by,
+                    kw,
                     "joint increments or an offset",
                     "for example `goto by (0 deg, 5 deg, 0 deg);` or `goto by (10 mm, 0 mm);`",
                     &|_| false,
@@ -357,7 +357,8 @@ impl<'s> Parser<'s> {
                 relative,
             });
         }
-        let profile = self.profile_after(ctx, kw, &to)?;
+        let what = if relative { "line by" } else { "line to" };
+        let profile = self.profile_after(ctx, kw, what, &to)?;
         Ok(MotionKind::Line {
             to,
             profile: Some(profile),
@@ -482,18 +483,23 @@ impl<'s> Parser<'s> {
             "for example `move weld cruise;`",
             &|p| p.at_any_word(PROFILES),
         )?;
-        let profile = self.profile_after(ctx, kw, &target)?;
+        let profile = self.profile_after(ctx, kw, "move", &target)?;
         Ok(MotionKind::Move { target, profile })
     }
 
     /// The profile after an expression: present, misspelt (two operands
     /// side by side, the second a word), or missing.
-    fn profile_after(&mut self, ctx: Ctx, kw: Tok, target: &Code) -> Result<Profile, ()> {
+    /// `what` names the statement in messages (`move`, `line to`, `line by`).
+    fn profile_after(
+        &mut self,
+        ctx: Ctx,
+        kw: Tok,
+        what: &str,
+        target: &Code,
+    ) -> Result<Profile, ()> {
         if self.at_any_word(PROFILES) {
             return self.profile(ctx, kw);
         }
-        let kw_text = self.text(kw);
-        let what = if kw_text == "move" { "move" } else { "line to" };
         // `move weld cruse;`: the target swallowed the misspelt profile word
         let mut prev_operand = false;
         for piece in &target.pieces {

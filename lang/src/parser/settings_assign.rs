@@ -4,8 +4,9 @@
 //! the blocks ([`super::settings`]), the same runtime calls, without the
 //! block's opening call (so nothing else of the card or robot changes).
 //!
-//! `card.` or `robot.` starts a setting assignment when the statement has a
-//! depth-0 `=`; other uses of the words stay plain Rhai.
+//! `card.` or `robot.` starts a setting assignment when the name after the
+//! dot is one of the block's settings or the statement has a depth-0 `=`;
+//! other uses of the words stay plain Rhai.
 
 use super::settings::{BLOCKS, SettingSpec, ValueShape};
 use super::{Motion, MotionKind, Name, Parser, Setting, SettingValue};
@@ -29,12 +30,24 @@ fn assigned(keyword: &str, group: Option<&str>, spec: &SettingSpec) -> String {
 }
 
 impl<'s> Parser<'s> {
-    /// At `card`/`robot`: is this `card.NAME … = …;`?
+    /// At `card`/`robot`: is this `card.NAME … = …;`, or `card.NAME` with
+    /// NAME one of the block's settings (so `card.dda 10 ms;` is told it
+    /// misses its `=`)?
     pub(crate) fn assignment_ahead(&self) -> bool {
-        if !(self.peek_at(1).is_some_and(|t| t.kind == TokKind::Dot)
-            && self.peek_at(2).is_some_and(|t| t.kind == TokKind::Ident))
-        {
+        let Some(block) = self
+            .peek()
+            .and_then(|t| BLOCKS.iter().find(|b| b.keyword == self.text(t)))
+        else {
             return false;
+        };
+        let name = match (self.peek_at(1), self.peek_at(2)) {
+            (Some(dot), Some(name)) if dot.kind == TokKind::Dot && name.kind == TokKind::Ident => {
+                self.text(name)
+            }
+            _ => return false,
+        };
+        if block.words().contains(&name) {
+            return true;
         }
         let mut depth = 0usize;
         for t in &self.tokens[self.pos..] {
@@ -68,7 +81,8 @@ impl<'s> Parser<'s> {
         let word = self.bump(); // a name: shape checked
         let w = self.text(word);
         let (spec, group) = if let Some(g) = block.group(w) {
-            let example = assigned(block.keyword, Some(g.name), &g.settings[0]);
+            let typical = g.setting("gain").unwrap_or(&g.settings[0]);
+            let example = assigned(block.keyword, Some(g.name), typical);
             let index = self.assignment_index(g.name, &example)?;
             self.assignment_token(TokKind::Dot, "`.` and a setting", &example)?;
             let Some(t) = self.peek().filter(|t| t.kind == TokKind::Ident) else {
@@ -135,7 +149,8 @@ impl<'s> Parser<'s> {
             Some(TokKind::LParen) => TokKind::RParen,
             Some(TokKind::LBracket) => TokKind::RBracket,
             _ => {
-                self.assignment_error(&format!("`({group} number)` after `{group}`"), example);
+                let what = format!("the {group} number in parentheses, `{group}(N)`,");
+                self.assignment_error(&what, example);
                 return Err(());
             }
         };

@@ -29,8 +29,14 @@ pub struct Printed(Arc<Mutex<Lines>>);
 
 impl Printed {
     /// Appends `text`, one line per `\n`-separated part, within the bounds.
+    /// Once they are reached a print costs no more than a count, however
+    /// long its text.
     pub fn push(&self, text: &str) {
         let mut l = self.0.lock().unwrap_or_else(|p| p.into_inner());
+        if l.kept.len() >= MAX_LINES || l.bytes >= MAX_BYTES {
+            l.dropped += 1;
+            return;
+        }
         for line in text.split('\n') {
             let room = MAX_BYTES.saturating_sub(l.bytes);
             if l.kept.len() >= MAX_LINES || room == 0 {
@@ -57,7 +63,7 @@ impl Printed {
         let mut lines = std::mem::take(&mut l.kept);
         if dropped > 0 {
             lines.push(format!(
-                "[output cut: {dropped} more lines or parts of lines not shown; a run keeps {MAX_LINES} lines, {} KiB]",
+                "[output cut: {dropped} more prints, lines or parts of lines not shown; a run keeps {MAX_LINES} lines, {} KiB]",
                 MAX_BYTES >> 10
             ));
         }
@@ -79,7 +85,7 @@ mod tests {
         }
         let lines = p.take();
         assert_eq!(lines.len(), MAX_LINES + 1);
-        assert!(lines[MAX_LINES].contains("5 more lines"), "{lines:?}");
+        assert!(lines[MAX_LINES].contains("5 more prints"), "{lines:?}");
         p.push(&"µ".repeat(MAX_BYTES));
         let lines = p.take();
         assert_eq!(lines[0].len(), MAX_BYTES);
