@@ -124,7 +124,8 @@ pub enum MotionKind {
     /// one setting of the block `keyword` names, outside a block.
     Assign {
         keyword: Name,
-        setting: Setting,
+        /// Boxed: a setting is several times the size of the other statements.
+        setting: Box<Setting>,
     },
 }
 

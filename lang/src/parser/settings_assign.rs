@@ -128,14 +128,14 @@ impl<'s> Parser<'s> {
         let end = self.prev_end();
         let semi = self.end_of_statement(spec.name)?;
         let span = Span::new(start, end);
-        let setting = Setting {
+        let setting = Box::new(Setting {
             key,
             name,
             value,
             group,
             span,
             semi,
-        };
+        });
         Ok(Motion {
             kind: MotionKind::Assign { keyword, setting },
             span,
