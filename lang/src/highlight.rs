@@ -2,7 +2,7 @@
 //! telling motion keywords from plain names by their place and shape.
 
 use crate::lexer::lex;
-use crate::parser::STATEMENT_WORDS;
+use crate::parser::{STATEMENT_WORDS, VALUES_AT_HAND};
 use crate::span::Span;
 use crate::token::TokKind;
 use serde::Serialize;
@@ -28,6 +28,7 @@ pub enum TokenClass {
 /// highlighted as motion keywords only in that position).
 const MOTION_WORDS: &[&str] = &[
     "to",
+    "by",
     "radius",
     "center",
     "via",
@@ -75,11 +76,21 @@ pub fn highlight(source: &str) -> Vec<(Span, TokenClass)> {
                         next.map(|n| n.kind),
                         Some(TokKind::Eq | TokKind::AssignOp | TokKind::Dot | TokKind::LBracket)
                     )
-                    && (!matches!(text, "line" | "arc") || next_text == Some("to"));
+                    && (!matches!(text, "line" | "arc")
+                        || next_text == Some("to")
+                        || (text == "line" && next_text == Some("by")));
+                let member = i
+                    .checked_sub(1)
+                    .and_then(|j| tokens[..=j].iter().rev().find(|p| !p.is_trivia()));
+                let member =
+                    member.is_some_and(|p| matches!(p.kind, TokKind::Dot | TokKind::QuestionDot));
                 if motion_start {
                     in_motion = true;
                     TokenClass::MotionKeyword
                 } else if in_motion && MOTION_WORDS.contains(&text) {
+                    TokenClass::MotionKeyword
+                } else if VALUES_AT_HAND.contains(&text) && !member {
+                    // pmo's values: `here`, `joints`
                     TokenClass::MotionKeyword
                 } else {
                     TokenClass::Identifier
@@ -119,5 +130,13 @@ mod tests {
         assert!(c.contains(&("let", TokenClass::Keyword)));
         assert!(c.contains(&("line", TokenClass::Identifier)));
         assert_eq!(c.last().unwrap(), &("// hi", TokenClass::Comment));
+    }
+
+    #[test]
+    fn relative_moves_and_values_at_hand() {
+        let c = classes("line by (1 mm, 2 mm) speed 3 mm/s; goto by joints; let a = m.here;");
+        assert_eq!(c[1], ("by", TokenClass::MotionKeyword));
+        assert!(c.contains(&("joints", TokenClass::MotionKeyword)));
+        assert_eq!(c[c.len() - 2], ("here", TokenClass::Identifier));
     }
 }
