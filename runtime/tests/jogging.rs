@@ -110,3 +110,22 @@ fn values_at_hand_cannot_be_defined() {
     let f = s.run("fn f(joints) { joints }").unwrap_err();
     assert_eq!(f.diagnostics[0].code, "E0406");
 }
+
+#[test]
+fn points_add_subtract_and_scale() {
+    let mut s = session();
+    s.run("goto (400 mm, 300 mm);").unwrap();
+    s.run("goto here + (10 mm, 0 mm) * 2;").unwrap();
+    assert!((num(&mut s, r#"here.y.value_in("mm")"#) - 420.0).abs() < 1e-6);
+    s.run("line to here - (0 mm, 10 mm) / 2 speed 5 mm/s;")
+        .unwrap();
+    assert!((num(&mut s, r#"here.z.value_in("mm")"#) - 295.0).abs() < 1e-6);
+    let q2 = num(&mut s, r#"joints.y.value_in("deg")"#);
+    s.run("goto joints + (0 deg, 2 deg, 0 deg);").unwrap();
+    assert!((num(&mut s, r#"joints.y.value_in("deg")"#) - q2 - 2.0).abs() < 1e-9);
+    assert!(num(&mut s, r#"((-here).y + here.y).value_in("mm")"#).abs() < 1e-9);
+    let f = s.run("let p = here + (1 mm, 2 mm, 3 mm);").unwrap_err();
+    assert_eq!(f.diagnostics[0].code, "E0906");
+    let f = s.run("let p = joints + (1 mm, 2 mm, 3 mm);").unwrap_err();
+    assert_eq!(f.diagnostics[0].code, "E0306");
+}

@@ -31,6 +31,7 @@ pub mod error;
 pub mod memory;
 mod motion;
 pub mod path;
+mod point_math;
 pub mod printed;
 pub mod quantity;
 mod sandbox;
@@ -116,6 +117,7 @@ impl PmoEngine {
         let mut api = Module::new();
         quantity::register(&mut api);
         path::register(&mut api);
+        point_math::register(&mut api);
         settings::register(&mut api);
         motion::register(&mut api);
         sandbox::register(&mut api);
