@@ -64,6 +64,15 @@ impl Transcript {
         result
     }
 
+    /// The entry holding byte `offset` of the transcript, and its index:
+    /// where a diagnostic's span comes from (to show it against that
+    /// entry's own text, as a REPL does for an earlier statement).
+    pub fn entry_at(&self, offset: usize) -> Option<(usize, &Entry)> {
+        let i = self.entries.partition_point(|e| e.span.end <= offset);
+        let e = self.entries.get(i).filter(|e| e.span.start <= offset)?;
+        Some((i, e))
+    }
+
     /// The user span of span id `id`, whichever entry it belongs to.
     pub fn span(&self, id: usize) -> Option<Span> {
         let i = self.entries.partition_point(|e| e.map.first_id <= id);
@@ -88,6 +97,10 @@ mod tests {
         assert_eq!(t.span(0).unwrap().text(t.text()), "wait 1 s");
         assert_eq!(t.span(2).unwrap().text(t.text()), "wait 4 s");
         assert_eq!(t.span(3), None);
+        assert_eq!(t.entry_at(0).map(|(i, _)| i), Some(0));
+        assert_eq!(t.entry_at(10).map(|(i, _)| i), Some(1));
+        assert_eq!(t.entry_at(39).map(|(i, _)| i), Some(2));
+        assert!(t.entry_at(40).is_none());
     }
 
     #[test]

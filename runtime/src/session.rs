@@ -22,6 +22,7 @@
 use std::collections::HashMap;
 
 use pmo_lang::codes;
+use pmo_lang::transcript::Entry;
 use pmo_lang::{Diagnostic, Span, Transcript, Translation};
 use pmo_stdlib::program::PulseProgram;
 use rhai::{AST, Dynamic, Engine, Scope};
@@ -100,6 +101,17 @@ impl Session {
     /// diagnostics point into it. After one run of a file, the file.
     pub fn transcript(&self) -> &str {
         self.transcript.text()
+    }
+
+    /// The transcript's entries: one per run, its byte span and source map.
+    pub fn entries(&self) -> &[Entry] {
+        self.transcript.entries()
+    }
+
+    /// The entry holding byte `offset` of the transcript, and its index (to
+    /// show a diagnostic against the text of the run it points into).
+    pub fn entry_at(&self, offset: usize) -> Option<(usize, &Entry)> {
+        self.transcript.entry_at(offset)
     }
 
     /// Appends `source` (one statement or a whole file) to the transcript,

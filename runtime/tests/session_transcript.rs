@@ -19,6 +19,8 @@ fn an_error_in_an_earlier_function_points_into_its_entry() {
     assert!(def.start <= d.span.start && d.span.end <= def.end, "{d:?}");
     assert_eq!(d.span.text(s.transcript()), "goto (5000 mm, 0 mm)");
     assert_eq!(&s.transcript()[f.entry.start..f.entry.end], "f();");
+    assert_eq!(s.entry_at(d.span.start).map(|(i, _)| i), Some(1));
+    assert_eq!(s.entries().len(), 3);
 }
 
 #[test]
