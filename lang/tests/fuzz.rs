@@ -16,6 +16,9 @@ const TOKENS: &[&str] = &[
     "wait",
     "home",
     "to",
+    "by",
+    "here",
+    "joints",
     "radius",
     "center",
     "via",
@@ -183,6 +186,14 @@ fn valid_soups_compile_as_rhai() {
         "card c { axis 1 { invert; gain 3; } }",
         "line to (3 mm, 4 mm) time_optimal;",
         "if true { wait 1 s; } else { home; }",
+        "goto by (0 deg, 5 deg, 0 deg);",
+        "line by (1 mm, 0 mm) speed 5 mm/s;",
+        "path r { from here; line by (1 mm, 0 mm); line to here; }",
+        "card.axis(2).gain = 10;",
+        "robot.joint[3].vmax = 1 rad/s;",
+        "card.dda = 10 ms;",
+        "robot.plane.x = -149.09 mm;",
+        "let p = here + (1 mm, 0 mm); let q = joints;",
     ];
     let mut rng = 12345u64;
     for _ in 0..300 {
