@@ -13,11 +13,9 @@
 //! [`pmo_lang::transcript`]); all diagnostics are spans into it, so an error
 //! inside a function an earlier run defined points into that earlier text.
 //!
-//! A failed statement leaves the session as it was: the variables, the
-//! functions and the robot/card settings are restored, and a move that fails
-//! appends nothing (the motion compiler only commits whole moves). One gap
-//! remains: a statement that completes a move and then fails keeps that move
-//! (the motion compiler cannot be cloned to checkpoint it).
+//! A failed statement leaves the session as it was, but for its text in the
+//! transcript: the variables, the functions, the robot/card settings and the
+//! motion compiler (moves it completed before failing included) are restored.
 
 use std::collections::HashMap;
 
