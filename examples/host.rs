@@ -36,11 +36,9 @@ fn main() {
 
     let compiled = match compile_with(&engine, SCRIPT, &CompileOptions::default()) {
         Ok(c) => c,
-        Err(diagnostics) => {
-            eprint!(
-                "{}",
-                pmo_lang::render::render(&diagnostics, "host.pmo", SCRIPT, false)
-            );
+        Err(failure) => {
+            let text = pmo_lang::render::render(&failure.diagnostics, "host.pmo", SCRIPT, false);
+            eprint!("{text}");
             std::process::exit(1);
         }
     };

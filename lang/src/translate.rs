@@ -11,8 +11,9 @@ use crate::globals::{self, Globals};
 use crate::hoist::Hoists;
 use crate::lexer::lex;
 use crate::parser::{
-    ArcShape, Ast, Code, Item, Motion, MotionKind, Piece, Profile, ProfileArg, SettingValue,
-    SettingsBlock, parse, settings::BLOCKS,
+    ArcShape, Ast, Code, Item, Motion, MotionKind, Piece, Profile, ProfileArg, Setting,
+    SettingValue, SettingsBlock, parse,
+    settings::{BLOCKS, BlockSpec},
 };
 use crate::source_map::SourceMap;
 use crate::span::Span;
@@ -27,18 +28,37 @@ pub struct Translation {
     pub warnings: Vec<Diagnostic>,
 }
 
+/// Where a translated text sits in a longer one (a session's transcript):
+/// its byte offset, and the first span id it may use.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Origin {
+    pub offset: usize,
+    pub first_id: usize,
+}
+
 /// Lexes, parses and translates `source`. Any error-severity diagnostic
 /// makes it `Err` with every diagnostic found (warnings included).
 pub fn translate(source: &str) -> Result<Translation, Vec<Diagnostic>> {
+    translate_at(source, Origin::default())
+}
+
+/// [`translate`] for a text placed at `at`: every span (of the diagnostics
+/// and of the source map) is `at.offset` bytes on, and span ids start at
+/// `at.first_id`, so the entries of a session never share an id.
+pub fn translate_at(source: &str, at: Origin) -> Result<Translation, Vec<Diagnostic>> {
     let (ast, mut diags) = parse(source);
     let globals = globals::analyse(&ast, source);
     diags.extend(globals.warnings.iter().cloned());
     diags.sort_by_key(|d| (d.span.start, d.span.end));
-    let diags = crate::diagnostic::cap(diags);
+    let mut diags = crate::diagnostic::cap(diags);
+    for d in &mut diags {
+        d.shift(at.offset);
+    }
     if diags.iter().any(Diagnostic::is_error) {
         return Err(diags);
     }
-    let (rhai, map) = emit(source, &ast, &globals);
+    let (rhai, mut map) = emit_at(source, &ast, &globals, at.first_id);
+    map.shift(at.offset);
     Ok(Translation {
         rhai,
         map,
@@ -49,6 +69,11 @@ pub fn translate(source: &str) -> Result<Translation, Vec<Diagnostic>> {
 /// Emits the Rhai for an already parsed script (errors or not: it never
 /// panics, but the output of an erroneous tree is not meant to run).
 pub fn emit(source: &str, ast: &Ast, globals: &Globals) -> (String, SourceMap) {
+    emit_at(source, ast, globals, 0)
+}
+
+/// [`emit`] with span ids from `first_id` on.
+fn emit_at(source: &str, ast: &Ast, globals: &Globals, first_id: usize) -> (String, SourceMap) {
     let all = lex(source).tokens;
     let mut e = Emitter {
         src: source,
@@ -56,7 +81,7 @@ pub fn emit(source: &str, ast: &Ast, globals: &Globals) -> (String, SourceMap) {
         next_tok: 0,
         out: Generated::for_source(source),
         cursor: 0,
-        map: SourceMap::default(),
+        map: SourceMap::starting_at(first_id),
         globals,
         last_code: None,
         repeated: 0,
@@ -300,8 +325,13 @@ impl Emitter<'_, '_> {
                 self.put(")", span);
                 self.semi(m.semi, span);
             }
-            MotionKind::Line { to, profile: None } => {
-                self.call_head(span, &format!("__path.__line({id}, "), to);
+            MotionKind::Line {
+                to,
+                profile: None,
+                relative,
+            } => {
+                let func = if *relative { "__line_by" } else { "__line" };
+                self.call_head(span, &format!("__path.{func}({id}, "), to);
                 self.code(to);
                 self.put(")", span);
                 self.semi(m.semi, span);
@@ -309,8 +339,10 @@ impl Emitter<'_, '_> {
             MotionKind::Line {
                 to,
                 profile: Some(profile),
+                relative,
             } => {
-                let head = format!("__move({id}, __segment_path({id}, \"line\", ");
+                let kind = if *relative { "line_by" } else { "line" };
+                let head = format!("__move({id}, __segment_path({id}, \"{kind}\", ");
                 self.call_head(span, &head, to);
                 self.code(to);
                 self.put(")", span);
@@ -348,11 +380,11 @@ impl Emitter<'_, '_> {
                 self.profile(profile, span);
                 self.semi(m.semi, span);
             }
-            MotionKind::Goto(c) | MotionKind::Wait(c) => {
-                let f = if matches!(m.kind, MotionKind::Goto(_)) {
-                    "__goto"
-                } else {
-                    "__wait"
+            MotionKind::Goto(c) | MotionKind::GotoBy(c) | MotionKind::Wait(c) => {
+                let f = match m.kind {
+                    MotionKind::Goto(_) => "__goto",
+                    MotionKind::GotoBy(_) => "__goto_by",
+                    _ => "__wait",
                 };
                 self.call_head(span, &format!("{f}({id}, "), c);
                 self.code(c);
@@ -365,6 +397,12 @@ impl Emitter<'_, '_> {
                     &format!("__home({id})"),
                 );
                 self.semi(m.semi, span);
+            }
+            MotionKind::Assign { keyword, setting } => {
+                if let Some(spec) = BLOCKS.iter().find(|s| s.keyword == keyword.text) {
+                    self.setting(spec, setting, id);
+                }
+                self.skip(span.end);
             }
         }
     }
@@ -402,41 +440,46 @@ impl Emitter<'_, '_> {
         self.replace(Span::new(span.start, b.open.span.end), &head);
         for s in &b.settings {
             let sid = self.map.add_span(s.span);
-            let head = match &s.group {
-                None => format!("{}({sid}, {}, ", spec.set_call, rhai_string(&s.key)),
-                Some((g, index)) => {
-                    let call = spec.group(&g.text).map_or("__set", |g| g.call);
-                    format!(
-                        "{call}({sid}, {}, {}, ",
-                        index.text(self.src),
-                        rhai_string(&s.key)
-                    )
-                }
-            };
-            self.gap(s.name.span.start);
-            self.put(&head, s.name.span);
-            match &s.value {
-                SettingValue::Expr(c) => {
-                    self.skip(c.span.start);
-                    self.code(c);
-                }
-                SettingValue::Word(w) => {
-                    self.skip(w.span.start);
-                    self.put(&rhai_string(&w.text), w.span);
-                    self.skip(w.span.end);
-                }
-                SettingValue::Flag => {
-                    self.skip(s.name.span.end);
-                    self.put("true", s.name.span);
-                }
-            }
-            self.put(")", s.span);
-            self.semi(s.semi, s.span);
+            self.setting(spec, s, sid);
         }
         if let Some(close) = b.close {
             self.skip(close.span.end);
         }
         self.skip(span.end);
+    }
+
+    /// One setting's call, `sid` its span id.
+    fn setting(&mut self, spec: &BlockSpec, s: &Setting, sid: usize) {
+        let head = match &s.group {
+            None => format!("{}({sid}, {}, ", spec.set_call, rhai_string(&s.key)),
+            Some((g, index)) => {
+                let call = spec.group(&g.text).map_or("__set", |g| g.call);
+                format!(
+                    "{call}({sid}, {}, {}, ",
+                    index.text(self.src),
+                    rhai_string(&s.key)
+                )
+            }
+        };
+        self.gap(s.name.span.start);
+        self.put(&head, s.name.span);
+        match &s.value {
+            SettingValue::Expr(c) => {
+                self.skip(c.span.start);
+                self.code(c);
+            }
+            SettingValue::Word(w) => {
+                self.skip(w.span.start);
+                self.put(&rhai_string(&w.text), w.span);
+                self.skip(w.span.end);
+            }
+            SettingValue::Flag => {
+                self.skip(s.name.span.end);
+                self.put("true", s.name.span);
+            }
+        }
+        self.put(")", s.span);
+        self.semi(s.semi, s.span);
     }
 }
 

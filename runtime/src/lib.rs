@@ -12,3 +12,8 @@ pub mod plots;
 pub mod session;
 pub mod sim;
 pub mod summary;
+
+/// The Rust examples of docs/embedding.md, run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../docs/embedding.md")]
+pub struct EmbeddingGuide;

@@ -11,9 +11,11 @@
 //! skipped to its `;` (or the `}` that closes its block).
 
 pub mod ast;
+mod at_hand;
 mod code;
 mod motion;
 pub mod settings;
+mod settings_assign;
 mod settings_block;
 
 use crate::codes;
@@ -25,6 +27,10 @@ use crate::units;
 pub use ast::*;
 pub use motion::STATEMENT_WORDS;
 use pmo_stdlib::units::Dim;
+
+/// Names pmo gives values the script reads but never defines: `here` (the
+/// wrist centre where the robot is) and `joints` (its joint angles).
+pub const VALUES_AT_HAND: &[&str] = &["here", "joints"];
 
 /// How deep brackets and blocks may nest (`(`, `[`, `{`, `#{`, points,
 /// `path` bodies, all counted together). The parser, the globals analysis
@@ -52,6 +58,7 @@ pub fn parse(source: &str) -> (Ast, Vec<Diagnostic>) {
         diags: lexed.diagnostics,
     };
     let items = p.items(Ctx::TOP);
+    p.diags.extend(at_hand::check(&p.tokens, source));
     let ast = Ast {
         items,
         span: Span::new(0, source.len()),

@@ -182,7 +182,12 @@ enum PmoStatus pmo_session_run(struct PmoSession *session, const char *statement
 // The program of every motion the session's statements ran so far.
 enum PmoStatus pmo_session_program(struct PmoSession *session, struct PmoProgram **program);
 
-// The diagnostics of the session's last compile or run, as a JSON array of
+// What the script printed (`print`, `debug`) in the session's last compile
+// or run, one line each. Owned by the session; NULL for an invalid handle.
+const char *pmo_session_printed(const struct PmoSession *session);
+
+// The diagnostics of the session's last compile or run (line and column
+// count from the session's transcript of every statement run), as a JSON array of
 // {code, severity, message, line, column, end_line, end_column, span, help, labels}.
 // Owned by the session; NULL for an invalid handle.
 const char *pmo_session_diagnostics_json(const struct PmoSession *session);

@@ -16,13 +16,17 @@ pub struct PmoSession {
     engine: PmoEngine,
     session: Session,
     diagnostics: CString,
+    /// What the script printed in the last call, one line each.
+    printed: CString,
 }
 
 impl PmoSession {
     /// Keeps `diagnostics` (spans into `source`, shown as `file`) as JSON for the host.
-    fn keep(&mut self, diagnostics: &[Diagnostic], file: &str, source: &str) {
+    fn keep(&mut self, diagnostics: &[Diagnostic], printed: &[String], file: &str, source: &str) {
         let json = pmo_lang::to_json(diagnostics, file, source);
         self.diagnostics = CString::new(json).unwrap_or_default();
+        let lines: String = printed.iter().map(|l| format!("{l}\n")).collect();
+        self.printed = CString::new(lines.replace('\0', " ")).unwrap_or_default();
     }
 
     fn compile(
@@ -39,16 +43,16 @@ impl PmoSession {
         };
         match compile_with(&self.engine, source, &options) {
             Ok(compiled) => {
-                self.keep(&compiled.warnings, file, source);
+                self.keep(&compiled.warnings, &compiled.printed, file, source);
                 *result = handles::give(
                     PmoProgram::new(compiled.program, compiled.sim),
                     Kind::Program,
                 );
                 Ok(())
             }
-            Err(diagnostics) => {
-                self.keep(&diagnostics, file, source);
-                Err(script_error(&diagnostics))
+            Err(failure) => {
+                self.keep(&failure.diagnostics, &failure.printed, file, source);
+                Err(script_error(&failure.diagnostics))
             }
         }
     }
@@ -78,6 +82,7 @@ pub extern "C" fn pmo_session_new() -> *mut PmoSession {
                 session: Session::new(&engine),
                 engine,
                 diagnostics: CString::new("[]").unwrap_or_default(),
+                printed: CString::default(),
             },
             Kind::Session,
         );
@@ -136,12 +141,14 @@ pub extern "C" fn pmo_session_run(
         let source = text(statements, "the statements")?;
         match s.session.run(source) {
             Ok(output) => {
-                s.keep(&output.warnings, "<session>", source);
+                let transcript = s.session.transcript().to_string();
+                s.keep(&output.warnings, &output.printed, "<session>", &transcript);
                 Ok(())
             }
-            Err(diagnostics) => {
-                s.keep(&diagnostics, "<session>", source);
-                Err(script_error(&diagnostics))
+            Err(failure) => {
+                let transcript = s.session.transcript().to_string();
+                s.keep(&failure.diagnostics, &failure.printed, "<session>", &transcript);
+                Err(script_error(&failure.diagnostics))
             }
         }
     })
@@ -170,7 +177,20 @@ pub extern "C" fn pmo_session_program(
     })
 }
 
-/// The diagnostics of the session's last compile or run, as a JSON array of
+/// What the script printed (`print`, `debug`) in the session's last compile
+/// or run, one line each. Owned by the session; NULL for an invalid handle.
+#[unsafe(no_mangle)]
+pub extern "C" fn pmo_session_printed(session: *const PmoSession) -> *const c_char {
+    let mut text = std::ptr::null();
+    guard(|| {
+        text = handles::get(session, Kind::Session)?.printed.as_ptr();
+        Ok(())
+    });
+    text
+}
+
+/// The diagnostics of the session's last compile or run (line and column
+/// count from the session's transcript of every statement run), as a JSON array of
 /// {code, severity, message, line, column, end_line, end_column, span, help, labels}.
 /// Owned by the session; NULL for an invalid handle.
 #[unsafe(no_mangle)]

@@ -17,24 +17,24 @@ pub(super) struct HostItems {
 }
 
 impl HostItems {
-    /// Puts the host's functions and constants into a session's engine. A
-    /// script's own variable of the same name wins over a host constant.
+    /// Puts the host's functions into a session's engine (its constants are
+    /// read through [`HostItems::constant`]).
     pub(super) fn install(&self, e: &mut Engine) {
         if let Some(m) = &self.functions {
             e.register_global_module(m.clone());
         }
-        if !self.constants.is_empty() {
-            let constants = self.constants.clone();
-            // Rhai marks `on_var` "volatile" through `deprecated`; it is not
-            // deprecated, and the workspace pins Rhai's minor version.
-            #[allow(deprecated)]
-            e.on_var(move |name, _, ctx| {
-                if ctx.scope().contains(name) {
-                    return Ok(None);
-                }
-                Ok(constants.get(name).cloned())
-            });
+    }
+
+    /// The host constant `name`, unless the script has a variable of that
+    /// name in scope (its own wins) or it is a value at hand (`here`).
+    pub(super) fn constant(&self, name: &str, ctx: &rhai::EvalContext) -> Option<Dynamic> {
+        if self.constants.is_empty()
+            || ctx.scope().contains(name)
+            || pmo_lang::parser::VALUES_AT_HAND.contains(&name)
+        {
+            return None;
         }
+        self.constants.get(name).cloned()
     }
 }
 

@@ -145,6 +145,11 @@ impl Live {
         &self.session
     }
 
+    /// Everything submitted so far: the text every reply's diagnostics point into.
+    pub fn transcript(&self) -> &str {
+        self.session.transcript()
+    }
+
     /// Whether a motion stopped on a fault in this session.
     pub fn faulted(&self) -> bool {
         self.faulted
@@ -160,19 +165,18 @@ impl Live {
         self.stop.clear();
         let out = match self.session.run(text) {
             Ok(out) => out,
-            Err(diagnostics) => return Reply::error(diagnostics, Vec::new()),
+            Err(failure) => return Reply::error(failure.diagnostics, failure.printed),
         };
         let value = reply::value_text(&out.value);
-        let warnings = out.warnings;
-        match self.execute_new_cycles() {
-            Ok(None) => Reply::ok(value, warnings),
-            Ok(Some(motion)) => Reply::motion(motion, warnings),
+        let reply = match self.execute_new_cycles() {
+            Ok(None) => Reply::ok(value, out.warnings),
+            Ok(Some(motion)) => Reply::motion(motion, out.warnings),
             Err(message) => {
-                let whole = pmo_lang::Span::new(0, text.len().min(1));
-                let d = Diagnostic::new(&pmo_lang::codes::CARD_NOT_CHECKED, whole, &[&message]);
+                let d = Diagnostic::new(&pmo_lang::codes::CARD_NOT_CHECKED, out.entry, &[&message]);
                 Reply::error(vec![d], Vec::new())
             }
-        }
+        };
+        reply.with_printed(out.printed)
     }
 
     /// Sends the cycles the last statement added to the card; cuts the
