@@ -119,7 +119,9 @@ fn a_fixed_setting_after_motion_is_a_located_error() {
         "card pcl832 { dda 10 ms; }",
         "card pcl832 { axis 2 { encoder 500; } }",
     );
-    let e = compile(&script, &CompileOptions::default()).unwrap_err().diagnostics;
+    let e = compile(&script, &CompileOptions::default())
+        .unwrap_err()
+        .diagnostics;
     assert_eq!(e[0].code, "E0920");
     let at = &script[e[0].span.start..e[0].span.end];
     assert!(at.contains("encoder"), "{at:?}");

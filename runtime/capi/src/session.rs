@@ -147,7 +147,12 @@ pub extern "C" fn pmo_session_run(
             }
             Err(failure) => {
                 let transcript = s.session.transcript().to_string();
-                s.keep(&failure.diagnostics, &failure.printed, "<session>", &transcript);
+                s.keep(
+                    &failure.diagnostics,
+                    &failure.printed,
+                    "<session>",
+                    &transcript,
+                );
                 Err(script_error(&failure.diagnostics))
             }
         }

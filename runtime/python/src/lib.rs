@@ -255,7 +255,12 @@ impl Session {
     fn run(&mut self, py: Python<'_>, statements: &str) -> PyResult<Option<String>> {
         match self.session.run(statements) {
             Ok(out) => Ok((!out.value.is_unit()).then(|| out.value.to_string())),
-            Err(diagnostics) => Err(script_error(py, &diagnostics, statements)),
+            // Spans point into the transcript of every statement run so far.
+            Err(failure) => Err(script_error(
+                py,
+                &failure.diagnostics,
+                self.session.transcript(),
+            )),
         }
     }
 
@@ -288,7 +293,7 @@ fn compile(py: Python<'_>, script: &Bound<'_, PyAny>) -> PyResult<Program> {
             program: c.program,
             sim: c.sim,
         }),
-        Err(diagnostics) => Err(script_error(py, &diagnostics, &source)),
+        Err(failure) => Err(script_error(py, &failure.diagnostics, &source)),
     }
 }
 
