@@ -21,7 +21,10 @@ fn benches(c: &mut Criterion) {
     g.bench_function("C ABI", |b| {
         b.iter(|| {
             let mut program = std::ptr::null_mut();
-            assert_eq!(pmo_compile(session, source.as_ptr(), &mut program), PmoStatus::Ok);
+            assert_eq!(
+                pmo_compile(session, source.as_ptr(), &mut program),
+                PmoStatus::Ok
+            );
             pmo_program_free(program)
         })
     });

@@ -2,26 +2,14 @@
 //! linked against the cdylib, and Python through ctypes against the same
 //! library; both must see the figures the Rust API gives for fig3.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::PathBuf;
 use std::process::Command;
 
+use common::{lib_dir, repo};
+
 use pmo_runtime::compile::{CompileOptions, compile};
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-/// The folder holding libpmo.so: the target folder this test binary was built into.
-fn lib_dir() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let dir = exe.parent().and_then(Path::parent).unwrap().to_path_buf();
-    assert!(
-        dir.join("libpmo.so").exists(),
-        "no libpmo.so in {}",
-        dir.display()
-    );
-    dir
-}
 
 fn fig3() -> PathBuf {
     repo().join("examples/fig3.pmo")
