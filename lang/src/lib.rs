@@ -15,6 +15,7 @@
 //! diagnostics with miette; [`diagnostic::to_json`] is the `--json` form.
 
 pub mod codes;
+pub mod complete;
 pub mod diagnostic;
 mod generated;
 pub mod globals;
@@ -32,6 +33,7 @@ pub mod translate;
 pub mod units;
 pub mod user_words;
 
+pub use complete::is_complete;
 pub use diagnostic::{Diagnostic, Label, Severity, line_col, to_json};
 pub use highlight::{TokenClass, highlight};
 pub use line_index::LineIndex;
