@@ -9,6 +9,7 @@ pub mod engine;
 pub mod exec;
 pub mod live;
 pub mod plots;
+pub mod repl;
 pub mod session;
 pub mod sim;
 pub mod summary;

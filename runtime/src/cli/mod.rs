@@ -1,7 +1,7 @@
-//! The `pmo` command: `check`, `compile`, `run`.
+//! The `pmo` command: `check`, `compile`, `run`, `repl`.
 //!
 //! Exit codes: 0 ok, 1 the script has errors, 2 usage error, unreadable
-//! input or unwritable output, 3 (run) the execution stopped on a fault.
+//! input or unwritable output, 3 (run, repl) an execution stopped on a fault.
 //! A script named `-` is read from standard input.
 
 mod check;
@@ -119,6 +119,25 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The interactive REPL at the robot (simulator by default); each
+    /// statement runs at once. With standard input not a terminal (or
+    /// `--json`), the protocol for other programs: one answer per entry.
+    ///
+    /// Exit code 3: a motion stopped on a fault.
+    Repl {
+        /// Run first, keeping its definitions.
+        file: Option<PathBuf>,
+        /// Where motions run.
+        #[arg(long, value_enum, default_value_t = run::Target::Sim)]
+        card: run::Target,
+        /// I/O base address of the real card (hexadecimal with 0x); default:
+        /// the script's `base` (0x240 if it sets none).
+        #[arg(long, value_parser = parse_port)]
+        base: Option<u16>,
+        /// One JSON object per answer, one per line.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -180,6 +199,21 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
             };
             run::run(&file, &options, &limits, out)
         }
+        // The REPL talks to the terminal as it goes: nothing is captured.
+        Command::Repl {
+            file,
+            card,
+            base,
+            json,
+        } => crate::repl::run(&crate::repl::ReplOptions {
+            file,
+            target: match card {
+                run::Target::Sim => crate::live::LiveTarget::Sim,
+                run::Target::Pcl832 => crate::live::LiveTarget::Pcl832 { base },
+            },
+            limits,
+            json,
+        }),
     }
 }
 

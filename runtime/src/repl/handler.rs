@@ -1,0 +1,83 @@
+//! The line handler: one whole entry in (a statement, several, or a
+//! `:command`), one [`Answer`] out. Both front ends (the line editor and the
+//! piped protocol) go through it, so they answer alike.
+
+use std::path::Path;
+
+use pmo_lang::lexer::lex;
+
+use super::answer::Answer;
+use super::names::Names;
+use super::{commands, interrupt, render};
+use crate::live::{Live, ReplyStatus};
+
+/// How diagnostics name the text typed at the REPL.
+const TYPED: &str = "repl";
+
+pub struct Handler {
+    live: Live,
+    names: Names,
+    /// Colour in rendered diagnostics.
+    color: bool,
+}
+
+impl Handler {
+    pub fn new(live: Live, color: bool) -> Self {
+        Handler {
+            live,
+            names: Names::default(),
+            color,
+        }
+    }
+
+    /// Answers one entry; `None` for one with nothing to run (blank, comments only).
+    pub fn handle(&mut self, entry: &str) -> Option<Answer> {
+        if entry.trim_start().starts_with(':') {
+            return Some(commands::run(self, entry));
+        }
+        if lex(entry).tokens.iter().all(|t| t.is_trivia()) {
+            return None;
+        }
+        Some(self.submit(TYPED, entry))
+    }
+
+    /// Runs a file's text in the session (`:load`, `pmo repl FILE`).
+    pub fn load(&mut self, path: &Path) -> Answer {
+        match std::fs::read(path) {
+            Ok(bytes) => self.submit(
+                &path.display().to_string(),
+                &String::from_utf8_lossy(&bytes),
+            ),
+            Err(e) => Answer::failure(format!("error: cannot read {}: {e}", path.display())),
+        }
+    }
+
+    /// Runs `text` with Ctrl-C holding its motion; notes what it defined.
+    fn submit(&mut self, name: &str, text: &str) -> Answer {
+        let live = &mut self.live;
+        let reply = interrupt::while_running(live.stop_request(), || live.submit(text));
+        if reply.status != ReplyStatus::Error {
+            self.names.note(text);
+        }
+        render::answer(&reply, name, text, self.color)
+    }
+
+    /// Card safe and closed, a new session, no names.
+    pub fn reset(&mut self) {
+        self.live.reset();
+        self.names.clear();
+    }
+
+    pub fn live(&self) -> &Live {
+        &self.live
+    }
+
+    pub fn live_mut(&mut self) -> &mut Live {
+        &mut self.live
+    }
+
+    /// The names the session has defined, for completion.
+    pub fn names(&self) -> &Names {
+        &self.names
+    }
+}
