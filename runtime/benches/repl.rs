@@ -1,1 +1,88 @@
-fn main() {}
+//! The REPL's costs: what one keystroke costs the line editor's helper
+//! (highlight, completion, history hint) with a 1000-entry history, and a
+//! reply to a non-motion statement and to a `goto` on the simulator.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use pmo_runtime::engine::PmoEngine;
+use pmo_runtime::live::{Live, LiveOptions};
+use pmo_runtime::repl::{Names, ReplHelper, Words};
+use rustyline::Context;
+use rustyline::completion::Completer;
+use rustyline::highlight::Highlighter;
+use rustyline::hint::Hinter;
+use rustyline::history::{DefaultHistory, History};
+
+/// The line being typed: a motion statement with quantities and a comment.
+const LINE: &str = "line to (450 mm, 300 mm) speed 20 mm/s; // along the weld ti";
+
+fn history() -> DefaultHistory {
+    let mut h = DefaultHistory::with_config(
+        rustyline::Config::builder()
+            .max_history_size(2000)
+            .unwrap()
+            .build(),
+    );
+    for i in 0..1000 {
+        let entry = match i % 4 {
+            0 => format!("goto ({} mm, 300 mm);", 300 + i % 200),
+            1 => format!("let v{i} = {i} mm / 2;"),
+            2 => format!("card pcl832 {{ axis 2 {{ gain {}; }} }}", i % 64),
+            _ => format!("line to ({} mm, 320 mm) speed 5 mm/s;", 400 + i % 100),
+        };
+        h.add(&entry).unwrap();
+    }
+    h
+}
+
+fn keystroke(c: &mut Criterion) {
+    let mut helper = ReplHelper::new(Words::new(&PmoEngine::new()), true);
+    let mut names = Names::default();
+    for i in 0..1000 {
+        names.note(&format!("let v{i} = {i} mm / 2;"));
+    }
+    helper.names = names;
+    let history = history();
+    let ctx = Context::new(&history);
+    let pos = LINE.len();
+    let mut g = c.benchmark_group("keystroke (1000-entry history)");
+    g.bench_function("highlight", |b| {
+        b.iter(|| helper.highlight(LINE, pos).len())
+    });
+    g.bench_function("complete", |b| {
+        b.iter(|| helper.complete(LINE, pos, &ctx).unwrap())
+    });
+    g.bench_function("hint", |b| b.iter(|| helper.hint(LINE, pos, &ctx)));
+    g.bench_function("all three", |b| {
+        b.iter(|| {
+            (
+                helper.highlight(LINE, pos).len(),
+                helper.complete(LINE, pos, &ctx).unwrap().1.len(),
+                helper.hint("goto (3", 7, &ctx),
+            )
+        })
+    });
+    g.finish();
+}
+
+fn reply(c: &mut Criterion) {
+    let mut live = Live::new(LiveOptions::default());
+    let mut g = c.benchmark_group("reply");
+    g.bench_function("let (no motion)", |b| {
+        b.iter(|| live.submit("let a = 2 mm * 3;"))
+    });
+    let mut flip = false;
+    g.bench_function("goto on the simulator", |b| {
+        b.iter(|| {
+            flip = !flip;
+            live.submit(if flip {
+                "goto (400 mm, 300 mm);"
+            } else {
+                "goto (420 mm, 310 mm);"
+            })
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, keystroke, reply);
+criterion_main!(benches);

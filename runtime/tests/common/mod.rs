@@ -1,5 +1,8 @@
 //! What the CLI tests share: running the real `pmo` binary.
 
+// Each test binary that includes this module uses part of it.
+#![allow(dead_code)]
+
 use std::process::Command;
 
 /// A `pmo` command with plain (uncoloured) diagnostics.
@@ -12,6 +15,29 @@ pub fn pmo_command() -> Command {
 /// Runs `command`: (exit code, or −1 for a signal; stdout; stderr).
 pub fn run(command: &mut Command) -> (i32, String, String) {
     let out = command.output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Runs `command` with `input` on its standard input: as [`run`].
+pub fn run_with_input(command: &mut Command, input: &str) -> (i32, String, String) {
+    use std::io::Write;
+    use std::process::Stdio;
+    let mut child = command
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let input = input.to_string();
+    // Written from a thread: the child may answer before it read everything.
+    let writer = std::thread::spawn(move || stdin.write_all(input.as_bytes()));
+    let out = child.wait_with_output().unwrap();
+    let _ = writer.join();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),

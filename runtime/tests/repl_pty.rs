@@ -1,0 +1,125 @@
+//! `pmo repl` at a real pseudo-terminal, as a person uses it: complete a
+//! word with Tab, type a multi-line path, move, make an error and see the
+//! caret under the text typed, change a gain and see it in `:status`,
+//! Ctrl-C a long move and see where it held, quit with Ctrl-D.
+
+#![cfg(unix)]
+
+use std::process::Command;
+use std::time::Duration;
+
+use expectrl::process::unix::WaitStatus;
+use expectrl::{Expect, Session};
+
+const PROMPT: &str = "pmo> ";
+
+fn spawn(history_dir: &std::path::Path) -> Session {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_pmo"));
+    cmd.arg("repl")
+        .env("NO_COLOR", "1")
+        .env("TERM", "xterm")
+        .env("XDG_DATA_HOME", history_dir);
+    let mut s = Session::spawn(cmd).expect("spawn pmo repl in a pty");
+    // Generous: a debug build on a shared machine.
+    s.set_expect_timeout(Some(Duration::from_secs(90)));
+    s.expect(PROMPT).expect("the prompt");
+    s
+}
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("pmo-repl-pty-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Types `line` and Enter; the text printed until the next prompt.
+fn enter(s: &mut Session, line: &str) -> String {
+    s.send(line).unwrap();
+    s.send("\r").unwrap();
+    let found = s
+        .expect(PROMPT)
+        .unwrap_or_else(|e| panic!("after {line:?}: {e}"));
+    String::from_utf8_lossy(found.before()).replace('\r', "")
+}
+
+#[test]
+fn a_session_at_the_terminal() {
+    let history = temp_dir("session");
+    let mut s = spawn(&history);
+
+    // Tab completes `go` to `goto`: the move runs.
+    s.send("go").unwrap();
+    s.send("\t").unwrap();
+    let out = enter(&mut s, " (400 mm, 300 mm);");
+    assert!(out.contains("ok goto "), "{out}");
+
+    // A path over several lines: Enter inside the block continues it.
+    s.send("path p {\r").unwrap();
+    s.send("  from (400 mm, 300 mm);\r").unwrap();
+    s.send("  line to (450 mm, 300 mm);\r").unwrap();
+    let out = enter(&mut s, "}");
+    assert!(out.lines().any(|l| l == "ok"), "{out}");
+    let out = enter(&mut s, "move p speed 20 mm/s;");
+    assert!(out.contains("ok speed "), "{out}");
+
+    // An error: the headline, then the caret under the word typed.
+    let out = enter(&mut s, "let b = nope;");
+    assert!(out.contains("error[E0404]"), "{out}");
+    let lines: Vec<&str> = out.lines().collect();
+    let source = lines
+        .iter()
+        .position(|l| l.contains("│ let b = nope;"))
+        .unwrap_or_else(|| panic!("{out}"));
+    let column = |l: &str, what: char| l.chars().position(|c| c == what);
+    let word = lines[source]
+        .find("nope")
+        .map(|b| lines[source][..b].chars().count());
+    assert_eq!(word, column(lines[source + 1], '─'), "{out}");
+
+    // A gain changed between moves shows in :status.
+    let out = enter(&mut s, "card pcl832 { axis 2 { gain 16; } }");
+    assert!(out.lines().any(|l| l == "ok"), "{out}");
+    let out = enter(&mut s, ":status");
+    assert!(out.contains("axis 2: 16"), "{out}");
+
+    // Ctrl-C at the prompt clears the line.
+    s.send("let zz = ").unwrap();
+    s.send("\x03").unwrap();
+    s.expect(PROMPT).unwrap();
+    let out = enter(&mut s, ":card");
+    assert!(out.contains("gain 16;"), "{out}");
+
+    // Ctrl-D quits, exit 0.
+    s.send("\x04").unwrap();
+    let status = s.get_process().wait().unwrap();
+    assert!(matches!(status, WaitStatus::Exited(_, 0)), "{status:?}");
+    // The history was saved.
+    let saved = std::fs::read_to_string(history.join("pmo/history")).unwrap();
+    assert!(saved.contains(":status"), "{saved}");
+}
+
+#[test]
+fn ctrl_c_holds_a_long_move_where_it_is() {
+    let mut s = spawn(&temp_dir("hold"));
+    let out = enter(&mut s, "goto (300 mm, 300 mm);");
+    assert!(out.contains("ok goto"), "{out}");
+    // 300 mm at 2 mm/s: 150 s of motion, some seconds to simulate.
+    s.send("line to (600 mm, 300 mm) speed 2 mm/s;\r").unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    s.send("\x03").unwrap();
+    let found = s.expect(PROMPT).unwrap();
+    let out = String::from_utf8_lossy(found.before()).into_owned();
+    assert!(out.contains("ok held: "), "{out}");
+    assert!(out.contains("stopped at θ = ("), "{out}");
+    // The session goes on from where the arm stopped: short of the end.
+    let out = enter(&mut s, ":status");
+    let wrist = out
+        .lines()
+        .find(|l| l.contains("wrist"))
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(!wrist.contains("600.000 mm"), "{wrist}");
+    assert!(out.contains("DDA stopped"), "{out}");
+    s.send("\x04").unwrap();
+    let status = s.get_process().wait().unwrap();
+    assert!(matches!(status, WaitStatus::Exited(_, 0)), "{status:?}");
+}
