@@ -9,7 +9,8 @@ use std::process::Command;
 use std::time::Duration;
 
 use expectrl::process::unix::WaitStatus;
-use expectrl::{Expect, Session};
+use expectrl::session::OsSession as Session;
+use expectrl::{Expect, Regex};
 
 const PROMPT: &str = "pmo> ";
 
@@ -32,14 +33,35 @@ fn temp_dir(name: &str) -> std::path::PathBuf {
     d
 }
 
-/// Types `line` and Enter; the text printed until the next prompt.
+/// Types `line` and Enter; the answer (headline to the next prompt).
 fn enter(s: &mut Session, line: &str) -> String {
     s.send(line).unwrap();
     s.send("\r").unwrap();
-    let found = s
+    answer(s, line)
+}
+
+/// The next answer: from its headline (the editor redraws the prompt as
+/// keys are typed, so a prompt alone does not mean an answer came) to the
+/// next prompt; without carriage returns.
+fn answer(s: &mut Session, after: &str) -> String {
+    let head = s
+        .expect(Regex("(?m)^(ok|error|fault)[^\r\n]*"))
+        .unwrap_or_else(|e| panic!("after {after:?}: {e}"));
+    let headline = String::from_utf8_lossy(&head[0]).into_owned();
+    let rest = s
         .expect(PROMPT)
-        .unwrap_or_else(|e| panic!("after {line:?}: {e}"));
-    String::from_utf8_lossy(found.before()).replace('\r', "")
+        .unwrap_or_else(|e| panic!("after {after:?}: {e}"));
+    (headline + &String::from_utf8_lossy(rest.before())).replace('\r', "")
+}
+
+/// Ctrl-D at the prompt: pmo ends with `code`.
+fn quit(mut s: Session, code: i32) {
+    s.send("\x04").unwrap();
+    let status = s.get_process().wait().unwrap();
+    assert!(
+        matches!(status, WaitStatus::Exited(_, c) if c == code),
+        "{status:?}"
+    );
 }
 
 #[test]
@@ -51,67 +73,64 @@ fn a_session_at_the_terminal() {
     s.send("go").unwrap();
     s.send("\t").unwrap();
     let out = enter(&mut s, " (400 mm, 300 mm);");
-    assert!(out.contains("ok goto "), "{out}");
+    assert!(out.starts_with("ok goto "), "{out}");
 
     // A path over several lines: Enter inside the block continues it.
     s.send("path p {\r").unwrap();
     s.send("  from (400 mm, 300 mm);\r").unwrap();
     s.send("  line to (450 mm, 300 mm);\r").unwrap();
     let out = enter(&mut s, "}");
-    assert!(out.lines().any(|l| l == "ok"), "{out}");
+    assert!(out.starts_with("ok\n"), "{out}");
     let out = enter(&mut s, "move p speed 20 mm/s;");
-    assert!(out.contains("ok speed "), "{out}");
+    assert!(out.starts_with("ok speed "), "{out}");
 
     // An error: the headline, then the caret under the word typed.
     let out = enter(&mut s, "let b = nope;");
-    assert!(out.contains("error[E0404]"), "{out}");
+    assert!(out.starts_with("error[E0404]"), "{out}");
     let lines: Vec<&str> = out.lines().collect();
     let source = lines
         .iter()
         .position(|l| l.contains("│ let b = nope;"))
         .unwrap_or_else(|| panic!("{out}"));
-    let column = |l: &str, what: char| l.chars().position(|c| c == what);
     let word = lines[source]
         .find("nope")
         .map(|b| lines[source][..b].chars().count());
-    assert_eq!(word, column(lines[source + 1], '─'), "{out}");
+    let caret = lines[source + 1].chars().position(|c| c == '─');
+    assert_eq!(word, caret, "{out}");
 
     // A gain changed between moves shows in :status.
     let out = enter(&mut s, "card pcl832 { axis 2 { gain 16; } }");
-    assert!(out.lines().any(|l| l == "ok"), "{out}");
+    assert!(out.starts_with("ok\n"), "{out}");
     let out = enter(&mut s, ":status");
     assert!(out.contains("axis 2: 16"), "{out}");
 
-    // Ctrl-C at the prompt clears the line.
+    // Ctrl-C at the prompt clears the line: `:card` alone runs.
     s.send("let zz = ").unwrap();
     s.send("\x03").unwrap();
-    s.expect(PROMPT).unwrap();
+    // The new prompt, on a line of its own (the editor also redraws the
+    // prompt as keys are typed); keys sent before it would be dropped.
+    s.expect(Regex("\n[^\n]*pmo> ")).unwrap();
     let out = enter(&mut s, ":card");
     assert!(out.contains("gain 16;"), "{out}");
 
-    // Ctrl-D quits, exit 0.
-    s.send("\x04").unwrap();
-    let status = s.get_process().wait().unwrap();
-    assert!(matches!(status, WaitStatus::Exited(_, 0)), "{status:?}");
-    // The history was saved.
+    quit(s, 0);
     let saved = std::fs::read_to_string(history.join("pmo/history")).unwrap();
-    assert!(saved.contains(":status"), "{saved}");
+    assert!(saved.contains(":status"), "the history is saved: {saved}");
 }
 
 #[test]
 fn ctrl_c_holds_a_long_move_where_it_is() {
     let mut s = spawn(&temp_dir("hold"));
     let out = enter(&mut s, "goto (300 mm, 300 mm);");
-    assert!(out.contains("ok goto"), "{out}");
-    // 300 mm at 2 mm/s: 150 s of motion, some seconds to simulate.
+    assert!(out.starts_with("ok goto"), "{out}");
+    // 300 mm at 2 mm/s: 150 s of motion, seconds to simulate in a debug build.
     s.send("line to (600 mm, 300 mm) speed 2 mm/s;\r").unwrap();
     std::thread::sleep(Duration::from_millis(1500));
     s.send("\x03").unwrap();
-    let found = s.expect(PROMPT).unwrap();
-    let out = String::from_utf8_lossy(found.before()).into_owned();
-    assert!(out.contains("ok held: "), "{out}");
+    let out = answer(&mut s, "Ctrl-C");
+    assert!(out.starts_with("ok held: "), "{out}");
     assert!(out.contains("stopped at θ = ("), "{out}");
-    // The session goes on from where the arm stopped: short of the end.
+    // The session goes on from where the arm stopped, short of the end.
     let out = enter(&mut s, ":status");
     let wrist = out
         .lines()
@@ -119,7 +138,5 @@ fn ctrl_c_holds_a_long_move_where_it_is() {
         .unwrap_or_else(|| panic!("{out}"));
     assert!(!wrist.contains("600.000 mm"), "{wrist}");
     assert!(out.contains("DDA stopped"), "{out}");
-    s.send("\x04").unwrap();
-    let status = s.get_process().wait().unwrap();
-    assert!(matches!(status, WaitStatus::Exited(_, 0)), "{status:?}");
+    quit(s, 0);
 }

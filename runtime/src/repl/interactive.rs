@@ -26,6 +26,7 @@ pub fn run(handler: &mut Handler, color: bool) -> Result<(), String> {
     let mut editor: Editor<ReplHelper, DefaultHistory> =
         Editor::with_config(config).map_err(|e| e.to_string())?;
     editor.set_helper(Some(ReplHelper::new(Words::new(&PmoEngine::new()), color)));
+    super::interrupt::install_or_warn();
     let history = History::open(&mut editor);
     loop {
         match editor.readline(PROMPT) {

@@ -16,8 +16,20 @@ static RUNNING: Mutex<Option<StopRequest>> = Mutex::new(None);
 /// Exit code of a process ended by Ctrl-C (128 + SIGINT), as shells report it.
 const EXIT_INTERRUPTED: i32 = 130;
 
+/// Installs the handler, or warns that Ctrl-C will not hold a motion.
+///
+/// At a terminal, call it after the line editor is made: rustyline takes
+/// SIGINT for itself for as long as its editor lives (to wake a read), and
+/// would swallow a Ctrl-C during a motion; it does not need it, since at
+/// its prompt Ctrl-C is read as a key.
+pub fn install_or_warn() {
+    if let Err(e) = install() {
+        eprintln!("warning: {e}");
+    }
+}
+
 /// Installs the handler (once; later calls say how the first went).
-pub fn install() -> Result<(), String> {
+fn install() -> Result<(), String> {
     static INSTALLED: OnceLock<Result<(), String>> = OnceLock::new();
     INSTALLED
         .get_or_init(|| {

@@ -58,9 +58,6 @@ pub fn run(options: &ReplOptions) -> i32 {
         ..LiveOptions::default()
     });
     let mut handler = Handler::new(live, color);
-    if let Err(e) = interrupt::install() {
-        eprintln!("warning: {e}");
-    }
     let mut stdout = std::io::stdout();
     if let Some(file) = &options.file {
         let answer = handler.load(file);
@@ -74,6 +71,7 @@ pub fn run(options: &ReplOptions) -> i32 {
     let ended = if interactive {
         interactive::run(&mut handler, color)
     } else {
+        interrupt::install_or_warn();
         piped::run(
             &mut handler,
             std::io::stdin().lock(),
