@@ -17,7 +17,7 @@ const LINE: &str = "line to (450 mm, 300 mm) speed 20 mm/s; // along the weld ti
 
 fn history() -> DefaultHistory {
     let mut h = DefaultHistory::with_config(
-        rustyline::Config::builder()
+        &rustyline::Config::builder()
             .max_history_size(2000)
             .unwrap()
             .build(),
