@@ -34,7 +34,9 @@ pub fn is_complete(text: &str) -> bool {
                 open.push(t.kind)
             }
             TokKind::RParen | TokKind::RBracket | TokKind::RBrace => {
-                if !closes(open.pop(), t.kind) {
+                let opener = open.pop();
+                // A stray or crossed closer: more lines cannot mend it.
+                if !closes(opener, t.kind) {
                     return true;
                 }
             }
@@ -55,7 +57,7 @@ fn closes(opener: Option<TokKind>, closer: TokKind) -> bool {
 }
 
 /// The token that an unterminated-string or -comment diagnostic is about.
-fn unterminated<'a>(lexed: &'a Lexed) -> impl Iterator<Item = &'a Tok> {
+fn unterminated(lexed: &Lexed) -> impl Iterator<Item = &Tok> {
     lexed
         .diagnostics
         .iter()

@@ -34,7 +34,10 @@ pub fn run(handler: &mut Handler, color: bool) -> Result<(), String> {
                 if !entry.trim().is_empty() {
                     history.add(&mut editor, &entry);
                 }
-                let Some(answer) = handler.handle(&entry) else {
+                let spinner = super::progress::Spinner::start(handler.live().progress());
+                let answer = handler.handle(&entry);
+                drop(spinner);
+                let Some(answer) = answer else {
                     continue;
                 };
                 let mut stdout = std::io::stdout().lock();

@@ -17,6 +17,7 @@ mod interactive;
 mod interrupt;
 mod names;
 mod piped;
+mod progress;
 mod render;
 mod words;
 
