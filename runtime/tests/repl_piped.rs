@@ -132,3 +132,43 @@ fn an_unfinished_entry_at_the_end_gets_its_error_and_no_input_is_no_answer() {
     let (code, out, err) = common::run(common::pmo_command().arg("repl"));
     assert_eq!((code, out.as_str(), err.as_str()), (0, "", ""));
 }
+
+#[test]
+fn program_and_plot_write_the_last_move() {
+    let dir = std::env::temp_dir().join(format!("pmo-repl-out-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let program = dir.join("last.json");
+    let plots = dir.join("plots");
+    let input = format!(
+        "goto (400 mm, 300 mm);\n:program {}\n:plot {}\n:program {}\n",
+        program.display(),
+        plots.display(),
+        dir.join("no/such/dir/p.json").display()
+    );
+    let (code, out, _) = repl(&["--json"], &input);
+    assert_eq!(code, 0, "{out}");
+    let replies: Vec<Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(replies[1]["status"], "ok", "{out}");
+    let saved: Value = serde_json::from_str(&std::fs::read_to_string(&program).unwrap()).unwrap();
+    assert!(saved.is_object());
+    assert_eq!(replies[2]["status"], "ok", "{out}");
+    let files = replies[2]["data"].as_array().unwrap();
+    assert!(!files.is_empty());
+    assert!(
+        files
+            .iter()
+            .all(|f| std::path::Path::new(f.as_str().unwrap()).exists())
+    );
+    // an unwritable place is an error that leaves nothing behind
+    assert_eq!(replies[3]["status"], "error", "{out}");
+    assert!(
+        replies[3]["headline"]
+            .as_str()
+            .unwrap()
+            .starts_with("error: cannot write")
+    );
+}

@@ -140,3 +140,22 @@ fn ctrl_c_holds_a_long_move_where_it_is() {
     assert!(out.contains("DDA stopped"), "{out}");
     quit(s, 0);
 }
+
+#[test]
+fn a_history_that_cannot_be_saved_is_a_warning() {
+    // A data directory under a regular file: the history's folder cannot be made.
+    let blocker = temp_dir("nohistory").join("file");
+    std::fs::write(&blocker, "").unwrap();
+    let mut s = spawn(&blocker);
+    s.send("let a = 1;\r").unwrap();
+    s.expect("warning: cannot save the history").unwrap();
+    let out = answer(&mut s, "let a = 1;");
+    assert!(out.starts_with("ok"), "{out}");
+    // said once; the REPL goes on
+    s.send("a\r").unwrap();
+    let head = s.expect(Regex("(?m)^ok 1")).unwrap();
+    let before = String::from_utf8_lossy(head.before()).into_owned();
+    assert!(!before.contains("warning"), "{before}");
+    s.expect(PROMPT).unwrap();
+    quit(s, 0);
+}

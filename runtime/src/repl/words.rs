@@ -226,4 +226,14 @@ mod tests {
         assert_eq!(complete(":st"), [":status"]);
         assert_eq!(complete(":p"), [":plot", ":program"]);
     }
+
+    proptest::proptest! {
+        #[test]
+        fn never_panics(text in "\\PC{0,40}", pos in 0usize..50) {
+            let words = Words::new(&PmoEngine::new());
+            let (start, found) = words.complete(&text, pos, &Names::default());
+            proptest::prop_assert!(start <= pos.min(text.len()));
+            proptest::prop_assert!(found.iter().all(|w| !w.is_empty()));
+        }
+    }
 }
