@@ -42,12 +42,13 @@ fn enter(s: &mut Session, line: &str) -> String {
 
 /// The next answer: from its headline (the editor redraws the prompt as
 /// keys are typed, so a prompt alone does not mean an answer came) to the
-/// next prompt; without carriage returns.
+/// next prompt; without carriage returns. A headline starts a line, or
+/// follows the escape that cleared the spinner's line.
 fn answer(s: &mut Session, after: &str) -> String {
     let head = s
-        .expect(Regex("(?m)^(ok|error|fault)[^\r\n]*"))
+        .expect(Regex("(?m)(?:^|\x1b\\[2K)((?:ok|error|fault)[^\r\n]*)"))
         .unwrap_or_else(|e| panic!("after {after:?}: {e}"));
-    let headline = String::from_utf8_lossy(&head[0]).into_owned();
+    let headline = String::from_utf8_lossy(head.get(1).unwrap_or_default()).into_owned();
     let rest = s
         .expect(PROMPT)
         .unwrap_or_else(|e| panic!("after {after:?}: {e}"));
@@ -123,9 +124,10 @@ fn ctrl_c_holds_a_long_move_where_it_is() {
     let mut s = spawn(&temp_dir("hold"));
     let out = enter(&mut s, "goto (300 mm, 300 mm);");
     assert!(out.starts_with("ok goto"), "{out}");
-    // 300 mm at 2 mm/s: 150 s of motion, seconds to simulate in a debug build.
+    // 300 mm at 2 mm/s: 150 s of motion, seconds to simulate in a debug
+    // build; once it has run 2 s, the spinner counts its cycles.
     s.send("line to (600 mm, 300 mm) speed 2 mm/s;\r").unwrap();
-    std::thread::sleep(Duration::from_millis(1500));
+    s.expect("DDA cycles").unwrap();
     s.send("\x03").unwrap();
     let out = answer(&mut s, "Ctrl-C");
     assert!(out.starts_with("ok held: "), "{out}");
