@@ -1,10 +1,9 @@
-//! The REPL's costs: what one keystroke costs the line editor's helper
-//! (highlight, completion, history hint) with a 1000-entry history, and a
-//! reply to a non-motion statement and to a `goto` on the simulator.
+//! What one keystroke costs the REPL's line editor helper (highlight,
+//! completion, history hint) with a 1000-entry history. (Reply times are
+//! benches/live.rs.)
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use pmo_runtime::engine::PmoEngine;
-use pmo_runtime::live::{Live, LiveOptions};
 use pmo_runtime::repl::{Names, ReplHelper, Words};
 use rustyline::Context;
 use rustyline::completion::Completer;
@@ -64,25 +63,5 @@ fn keystroke(c: &mut Criterion) {
     g.finish();
 }
 
-fn reply(c: &mut Criterion) {
-    let mut live = Live::new(LiveOptions::default());
-    let mut g = c.benchmark_group("reply");
-    g.bench_function("let (no motion)", |b| {
-        b.iter(|| live.submit("let a = 2 mm * 3;"))
-    });
-    let mut flip = false;
-    g.bench_function("goto on the simulator", |b| {
-        b.iter(|| {
-            flip = !flip;
-            live.submit(if flip {
-                "goto (400 mm, 300 mm);"
-            } else {
-                "goto (420 mm, 310 mm);"
-            })
-        })
-    });
-    g.finish();
-}
-
-criterion_group!(benches, keystroke, reply);
+criterion_group!(benches, keystroke);
 criterion_main!(benches);

@@ -1,6 +1,5 @@
 //! What the CLI tests share: running the real `pmo` binary.
-
-// Each test binary that includes this module uses part of it.
+// Each test binary compiles this module and uses a part of it.
 #![allow(dead_code)]
 
 use std::process::Command;
