@@ -22,7 +22,6 @@ mod render;
 mod words;
 
 pub use answer::Answer;
-pub use commands::{COMMANDS, DEFAULT_PLOT_DIR};
 pub use handler::Handler;
 pub use helper::ReplHelper;
 pub use names::Names;
