@@ -12,16 +12,14 @@ const SETUP: &str = include_str!("../../examples/fig3.pmo");
 fn benches(c: &mut Criterion) {
     let mut live = Live::new(LiveOptions::default());
     live.submit(SETUP);
-    live.submit("let gain = 8;");
     let mut g = c.benchmark_group("reply");
-    g.bench_function("live: assignment (no motion)", |b| {
-        b.iter(|| live.submit("gain = 8 + 2;"))
+    g.bench_function("live: let (no motion)", |b| {
+        b.iter(|| live.submit("let gain = 8 + 2;"))
     });
     let mut session = Session::new(&PmoEngine::new());
     let _ = session.run(SETUP);
-    let _ = session.run("let gain = 8;");
-    g.bench_function("session: assignment (baseline)", |b| {
-        b.iter(|| session.run("gain = 8 + 2;").unwrap())
+    g.bench_function("session: let (baseline)", |b| {
+        b.iter(|| session.run("let gain = 8 + 2;").unwrap())
     });
     // A 2° jog of joints 2 and 3 there and back: about 20 DDA cycles each.
     let mut there = true;

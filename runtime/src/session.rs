@@ -101,6 +101,22 @@ impl Session {
         self.transcript.text()
     }
 
+    /// The names the session has defined and a later statement can use:
+    /// its variables and constants (paths among them) and its functions,
+    /// sorted, without pmo's generated `__` names.
+    pub fn names(&self) -> Vec<String> {
+        let mut names: Vec<String> = self
+            .scope
+            .iter_raw()
+            .map(|(name, _, _)| name.to_string())
+            .chain(self.functions.iter_functions().map(|f| f.name.to_string()))
+            .filter(|n| !n.starts_with("__"))
+            .collect();
+        names.sort();
+        names.dedup();
+        names
+    }
+
     /// The transcript's entries: one per run, its byte span and source map.
     pub fn entries(&self) -> &[Entry] {
         self.transcript.entries()
@@ -201,6 +217,7 @@ impl Session {
             Ok(value) => {
                 self.functions = ast.clone_functions_only();
                 self.defined_in = defined_in;
+                self.scope = latest_only(&self.scope);
                 let mut warnings = t.warnings;
                 if let Some(w) = self.dda_warning() {
                     warnings.push(w);
@@ -253,4 +270,26 @@ impl Session {
             .map(|c| c.finish())
             .ok_or_else(|| ScriptError::new(&codes::INTERNAL, &["no compiler"]))
     }
+}
+
+/// `scope` with one entry per name, the latest: Rhai's `let` pushes a new
+/// variable even when the name exists, so a REPL user retyping `let x = …;`
+/// would otherwise grow the scope (and every later lookup) without end.
+fn latest_only(scope: &Scope<'static>) -> Scope<'static> {
+    let mut seen = std::collections::HashSet::new();
+    // `iter_raw` goes from the latest entry back: keep each name's first.
+    let mut kept: Vec<_> = scope
+        .iter_raw()
+        .filter(|(name, _, _)| seen.insert(*name))
+        .collect();
+    kept.reverse();
+    let mut out = Scope::new();
+    for (name, constant, value) in kept {
+        if constant {
+            out.push_constant_dynamic(name.to_string(), value.clone());
+        } else {
+            out.push_dynamic(name.to_string(), value.clone());
+        }
+    }
+    out
 }

@@ -71,3 +71,16 @@ fn a_statement_that_moves_then_fails_leaves_no_cycles() {
     s.run("goto (400 mm, 300 mm);").unwrap();
     assert_eq!(s.program().unwrap().moves.last().unwrap().cycles, 0);
 }
+
+#[test]
+fn retyping_a_let_replaces_the_variable_instead_of_adding_one() {
+    // A REPL user types `let x = …;` again and again: the session keeps one x.
+    let mut engine = PmoEngine::new();
+    engine.limits.max_variables = 50;
+    let mut s = Session::new(&engine);
+    for i in 0..200 {
+        s.run(&format!("let x = {i};")).unwrap();
+    }
+    assert_eq!(s.run("x").unwrap().value.as_int().unwrap(), 199);
+    assert_eq!(s.names(), ["x"]);
+}

@@ -398,7 +398,7 @@ fn show_mm(p: &Point) -> String {
     )
 }
 
-fn show_point(p: &ScriptPoint) -> String {
+pub(crate) fn show_point(p: &ScriptPoint) -> String {
     if p.planar {
         format!("({}, {})", p.coords[1], p.coords[2])
     } else {
@@ -406,7 +406,7 @@ fn show_point(p: &ScriptPoint) -> String {
     }
 }
 
-fn show_path(p: &ScriptPath) -> String {
+pub(crate) fn show_path(p: &ScriptPath) -> String {
     format!(
         "path {} ({} segments, {})",
         p.name,

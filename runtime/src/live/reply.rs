@@ -160,7 +160,22 @@ pub fn stopped_at(q: &[f64; 3]) -> String {
     )
 }
 
-/// A statement's value worth showing (not `()`).
+/// A statement's value worth showing (not `()`), as `print` shows it:
+/// quantities with their unit, points and paths as the language writes them.
 pub(super) fn value_text(value: &Dynamic) -> Option<String> {
-    (!value.is_unit()).then(|| value.to_string())
+    use crate::engine::path::{ScriptPath, ScriptPoint, show_path, show_point};
+    if value.is_unit() {
+        return None;
+    }
+    Some(
+        if let Some(q) = value.read_lock::<pmo_stdlib::units::Quantity>() {
+            q.to_string()
+        } else if let Some(p) = value.read_lock::<ScriptPoint>() {
+            show_point(&p)
+        } else if let Some(p) = value.read_lock::<ScriptPath>() {
+            show_path(&p)
+        } else {
+            value.to_string()
+        },
+    )
 }

@@ -9,14 +9,15 @@ use pmo_lang::lexer::lex;
 use super::answer::Answer;
 use super::names::Names;
 use super::{commands, interrupt, render};
-use crate::live::{Live, ReplyStatus};
+use crate::live::Live;
 
 /// How diagnostics name the text typed at the REPL.
 const TYPED: &str = "repl";
 
 pub struct Handler {
     live: Live,
-    names: Names,
+    /// What each entry of the session's transcript is called in diagnostics.
+    entry_names: Vec<String>,
     /// Colour in rendered diagnostics.
     color: bool,
 }
@@ -25,7 +26,7 @@ impl Handler {
     pub fn new(live: Live, color: bool) -> Self {
         Handler {
             live,
-            names: Names::default(),
+            entry_names: Vec::new(),
             color,
         }
     }
@@ -52,20 +53,22 @@ impl Handler {
         }
     }
 
-    /// Runs `text` with Ctrl-C holding its motion; notes what it defined.
+    /// Runs `text` with Ctrl-C holding its motion.
     fn submit(&mut self, name: &str, text: &str) -> Answer {
         let live = &mut self.live;
         let reply = interrupt::while_running(live.stop_request(), || live.submit(text));
-        if reply.status != ReplyStatus::Error {
-            self.names.note(text);
+        let entries = self.live.session().entries().len();
+        self.entry_names.resize(entries, TYPED.to_string());
+        if let Some(last) = self.entry_names.last_mut() {
+            *last = name.to_string();
         }
-        render::answer(&reply, name, text, self.color)
+        render::answer(&reply, &self.live, &self.entry_names, self.color)
     }
 
     /// Card safe and closed, a new session, no names.
     pub fn reset(&mut self) {
         self.live.reset();
-        self.names.clear();
+        self.entry_names.clear();
     }
 
     pub fn live(&self) -> &Live {
@@ -77,7 +80,7 @@ impl Handler {
     }
 
     /// The names the session has defined, for completion.
-    pub fn names(&self) -> &Names {
-        &self.names
+    pub fn names(&self) -> Names {
+        Names::of(self.live.session())
     }
 }

@@ -44,7 +44,7 @@ pub fn run(handler: &mut Handler, color: bool) -> Result<(), String> {
                 let _ = stdout.write_all(answer.text().as_bytes());
                 let _ = stdout.flush();
                 if let Some(helper) = editor.helper_mut() {
-                    helper.names = handler.names().clone();
+                    helper.names = handler.names();
                 }
                 if answer.quit {
                     return Ok(());

@@ -1,39 +1,19 @@
 //! The names a session has defined (variables, constants, functions,
-//! paths), for completion.
-//!
-//! Read from the text of the entries that ran, by the lexer: `let NAME`,
-//! `const NAME`, `fn NAME`, and a `path NAME {` statement. A failed entry
-//! leaves the session as it was, so only entries that ran are noted.
-//! (The session's scope is private; `Session` could list its names exactly.)
+//! paths), for completion: the session's own list, taken after each entry.
 
-use std::collections::BTreeSet;
-
-use pmo_lang::lexer::lex;
-use pmo_lang::token::TokKind;
+use crate::session::Session;
 
 #[derive(Debug, Default, Clone)]
 pub struct Names {
-    names: BTreeSet<String>,
+    names: Vec<String>,
 }
 
 impl Names {
-    /// Notes the names `text` (an entry that ran) defines.
-    pub fn note(&mut self, text: &str) {
-        let tokens: Vec<_> = lex(text)
-            .tokens
-            .into_iter()
-            .filter(|t| !t.is_trivia())
-            .collect();
-        for pair in tokens.windows(2) {
-            let (word, name) = (pair[0].text(text), pair[1]);
-            if name.kind == TokKind::Ident && matches!(word, "let" | "const" | "fn" | "path") {
-                self.names.insert(name.text(text).to_string());
-            }
+    /// What `session` has defined now.
+    pub fn of(session: &Session) -> Self {
+        Names {
+            names: session.names(),
         }
-    }
-
-    pub fn clear(&mut self) {
-        self.names.clear();
     }
 
     pub fn iter(&self) -> impl Iterator<Item = &str> {
@@ -44,13 +24,19 @@ impl Names {
 #[cfg(test)]
 mod tests {
     use super::Names;
+    use crate::engine::PmoEngine;
+    use crate::session::Session;
 
     #[test]
-    fn definitions_are_noted() {
-        let mut n = Names::default();
-        n.note("let pitch = 8 mm; const K = 2;\nfn zigzag(n, w) { n }\npath weld { from (1 mm, 2 mm); }");
-        n.note("// let hidden = 1;\nlet s = \"let quoted = 2\";");
-        let names: Vec<&str> = n.iter().collect();
-        assert_eq!(names, ["K", "pitch", "s", "weld", "zigzag"]);
+    fn definitions_that_ran_are_the_names() {
+        let mut s = Session::new(&PmoEngine::new());
+        s.run("let pitch = 8 mm; const K = 2;\nfn zigzag(n, w) { let inner = n; inner }\npath weld { from (300 mm, 300 mm); line to (400 mm, 300 mm); }")
+            .unwrap();
+        assert!(s.run("let broken = nope;").is_err());
+        let names = Names::of(&s);
+        assert_eq!(
+            names.iter().collect::<Vec<_>>(),
+            ["K", "pitch", "weld", "zigzag"]
+        );
     }
 }

@@ -191,10 +191,13 @@ mod tests {
     use super::*;
 
     fn complete(text: &str) -> Vec<String> {
-        let words = Words::new(&PmoEngine::new());
-        let mut names = Names::default();
-        names.note("let pitch = 8 mm; path weld { from (1 mm, 2 mm); }");
-        words.complete(text, text.len(), &names).1
+        let engine = PmoEngine::new();
+        let words = Words::new(&engine);
+        let mut session = crate::session::Session::new(&engine);
+        session
+            .run("let pitch = 8 mm; path weld { from (300 mm, 300 mm); line to (400 mm, 300 mm); }")
+            .unwrap();
+        words.complete(text, text.len(), &Names::of(&session)).1
     }
 
     #[test]
