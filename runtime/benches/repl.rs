@@ -35,11 +35,13 @@ fn history() -> DefaultHistory {
 
 fn keystroke(c: &mut Criterion) {
     let mut helper = ReplHelper::new(Words::new(&PmoEngine::new()), true);
-    let mut names = Names::default();
-    for i in 0..1000 {
-        names.note(&format!("let v{i} = {i} mm / 2;"));
-    }
-    helper.names = names;
+    let engine = PmoEngine::new();
+    let mut session = pmo_runtime::session::Session::new(&engine);
+    let lets: String = (0..1000)
+        .map(|i| format!("let v{i} = {i} mm / 2;\n"))
+        .collect();
+    session.run(&lets).unwrap();
+    helper.names = Names::of(&session);
     let history = history();
     let ctx = Context::new(&history);
     let pos = LINE.len();
