@@ -190,7 +190,7 @@ const char *pmo_session_printed(const struct PmoSession *session);
 // count from the session's transcript of every statement run), as a JSON array of
 // {code, severity, message, line, column, end_line, end_column, span, help, labels}.
 // Owned by the session; NULL for an invalid handle.
-const char *pmo_session_diagnostics_json(const struct PmoSession *session);
+const char *pmo_session_diagnostics_json(struct PmoSession *session);
 
 #ifdef __cplusplus
 }  // extern "C"

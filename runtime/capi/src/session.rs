@@ -15,7 +15,10 @@ use crate::program::PmoProgram;
 pub struct PmoSession {
     engine: PmoEngine,
     session: Session,
-    diagnostics: CString,
+    /// The last call's diagnostics, the name and text their spans point into.
+    last: (Vec<Diagnostic>, String, String),
+    /// `last` as JSON, made when the host asks for it (most calls have none to show).
+    diagnostics: Option<CString>,
     /// What the script printed in the last call, one line each.
     printed: CString,
 }
@@ -23,8 +26,8 @@ pub struct PmoSession {
 impl PmoSession {
     /// Keeps `diagnostics` (spans into `source`, shown as `file`) as JSON for the host.
     fn keep(&mut self, diagnostics: &[Diagnostic], printed: &[String], file: &str, source: &str) {
-        let json = pmo_lang::to_json(diagnostics, file, source);
-        self.diagnostics = CString::new(json).unwrap_or_default();
+        self.last = (diagnostics.to_vec(), file.to_string(), source.to_string());
+        self.diagnostics = None;
         let lines: String = printed.iter().map(|l| format!("{l}\n")).collect();
         self.printed = CString::new(lines.replace('\0', " ")).unwrap_or_default();
     }
@@ -81,7 +84,8 @@ pub extern "C" fn pmo_session_new() -> *mut PmoSession {
             PmoSession {
                 session: Session::new(&engine),
                 engine,
-                diagnostics: CString::new("[]").unwrap_or_default(),
+                last: (Vec::new(), String::new(), String::new()),
+                diagnostics: None,
                 printed: CString::default(),
             },
             Kind::Session,
@@ -199,10 +203,15 @@ pub extern "C" fn pmo_session_printed(session: *const PmoSession) -> *const c_ch
 /// {code, severity, message, line, column, end_line, end_column, span, help, labels}.
 /// Owned by the session; NULL for an invalid handle.
 #[unsafe(no_mangle)]
-pub extern "C" fn pmo_session_diagnostics_json(session: *const PmoSession) -> *const c_char {
+pub extern "C" fn pmo_session_diagnostics_json(session: *mut PmoSession) -> *const c_char {
     let mut json = std::ptr::null();
     guard(|| {
-        json = handles::get(session, Kind::Session)?.diagnostics.as_ptr();
+        let s = handles::get_mut(session, Kind::Session)?;
+        let text = s.diagnostics.get_or_insert_with(|| {
+            let (diagnostics, file, source) = &s.last;
+            CString::new(pmo_lang::to_json(diagnostics, file, source)).unwrap_or_default()
+        });
+        json = text.as_ptr();
         Ok(())
     });
     json

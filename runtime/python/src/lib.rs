@@ -1,6 +1,7 @@
 //! The `pmo._pmo` extension module: pmo's Rust API for Python hosts
 //! (notebooks, test benches). Each `Session` and each `compile` has its own
-//! engine, so repeated sessions in one process share nothing.
+//! engine instance and motion state, so repeated sessions in one process
+//! share nothing but the immutable function modules.
 
 use std::path::Path;
 
@@ -247,7 +248,7 @@ impl Session {
     #[new]
     fn new() -> Self {
         Session {
-            session: session::Session::new(&PmoEngine::new()),
+            session: session::Session::new(engine()),
         }
     }
 
@@ -286,15 +287,22 @@ fn compile(py: Python<'_>, script: &Bound<'_, PyAny>) -> PyResult<Program> {
         }
         _ => script.extract::<String>()?,
     };
-    let engine = PmoEngine::new();
     let options = CompileOptions::default();
-    match py.detach(|| compile_with(&engine, &source, &options)) {
+    match py.detach(|| compile_with(engine(), &source, &options)) {
         Ok(c) => Ok(Program {
             program: c.program,
             sim: c.sim,
         }),
         Err(failure) => Err(script_error(py, &failure.diagnostics, &source)),
     }
+}
+
+/// The engine factory every `compile` and `Session` starts from: immutable
+/// shared modules (building them costs about 0.4 ms), no script state — each
+/// compile and each session gets a fresh engine instance and motion state.
+fn engine() -> &'static PmoEngine {
+    static ENGINE: std::sync::OnceLock<PmoEngine> = std::sync::OnceLock::new();
+    ENGINE.get_or_init(PmoEngine::new)
 }
 
 /// A one-line text that names an existing file, or ends in `.pmo`, is a path, not a script.
