@@ -52,34 +52,65 @@ pub enum CardError {
     /// Port I/O failed (e.g. `/dev/port` read or write error).
     #[error("card I/O failed: {what}: {source}")]
     Io {
+        /// The access that failed.
         what: String,
+        /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
     /// The host may not do port I/O at all.
     #[error("not permitted: {what} ({hint})")]
-    NotPermitted { what: String, hint: String },
+    NotPermitted {
+        /// What was refused.
+        what: String,
+        /// What to do about it.
+        hint: String,
+    },
     /// An axis error counter overflowed (|error| > 2047 pulses): the card reset itself.
     #[error("error counter overflow on axis {axis} in DDA cycle {cycle}: the card reset itself")]
-    Overflow { axis: u8, cycle: u64 },
+    Overflow {
+        /// Card axis, 1–3.
+        axis: u8,
+        /// The DDA cycle it happened in, counted from the DDA's start.
+        cycle: u64,
+    },
     /// More pulses than the card can output in one cycle; nothing was written.
     #[error("axis {axis}: {pulses} pulses in one DDA cycle exceed the card maximum ±{max}")]
-    PulsesOutOfRange { axis: u8, pulses: i32, max: u32 },
+    PulsesOutOfRange {
+        /// Card axis, 1–3.
+        axis: u8,
+        /// The pulse number asked for.
+        pulses: i32,
+        /// The card's largest |pulse number|.
+        max: u32,
+    },
     /// Gain outside 0–63.
     #[error("axis {axis}: gain {gain} outside 0–{MAX_GAIN}")]
-    GainOutOfRange { axis: u8, gain: u8 },
+    GainOutOfRange {
+        /// Card axis, 1–3.
+        axis: u8,
+        /// The gain asked for.
+        gain: u8,
+    },
     /// DDA divisor outside 1–MAX_DIVISOR.
     #[error("DDA time word {divisor} outside 1–{MAX_DIVISOR}")]
-    DivisorOutOfRange { divisor: u32 },
+    DivisorOutOfRange {
+        /// The DDA time word asked for.
+        divisor: u32,
+    },
     /// Axis number outside 1–3.
     #[error("no card axis {axis} (the PCL-832 has axes 1–3)")]
-    NoSuchAxis { axis: u8 },
+    NoSuchAxis {
+        /// The axis number asked for.
+        axis: u8,
+    },
     /// An operation needs a state the card is not in (e.g. enable before setting the DDA time).
     #[error("card not ready: {0}")]
     NotReady(String),
 }
 
 impl CardError {
+    /// The [`CardError::Io`] of a failed port access described by `what`.
     pub fn io(what: impl Into<String>, source: std::io::Error) -> Self {
         CardError::Io {
             what: what.into(),

@@ -24,7 +24,9 @@ pub struct CompileOptions {
 /// A compiled script.
 #[derive(Debug, Clone)]
 pub struct CompileOutput {
+    /// The pulse program: every DDA cycle's pulse numbers per card axis, and the header.
     pub program: PulseProgram,
+    /// Warnings (errors make [`compile`] fail), spans into the source.
     pub warnings: Vec<Diagnostic>,
     /// What the script printed (`print`, `debug`), line by line.
     pub printed: Vec<String>,
@@ -35,6 +37,20 @@ pub struct CompileOutput {
 }
 
 /// Compiles `source` with a fresh engine (see [`compile_with`] to reuse one).
+///
+/// The whole text runs as one [`Session::run`]; the motion it commanded is
+/// the [`CompileOutput::program`]. Errors come back as a [`RunFailure`] with
+/// diagnostics (code, message, byte span into `source`, help).
+///
+/// ```rust
+/// use pmo_runtime::compile::{CompileOptions, compile};
+///
+/// let out = compile("goto (300 mm, 300 mm);", &CompileOptions::default()).unwrap();
+/// assert!(out.program.cycles() > 0);
+///
+/// let failure = compile("goto (300 mm, 300);", &CompileOptions::default()).unwrap_err();
+/// assert!(!failure.diagnostics.is_empty());
+/// ```
 pub fn compile(source: &str, options: &CompileOptions) -> Result<CompileOutput, RunFailure> {
     compile_with(&PmoEngine::new(), source, options)
 }

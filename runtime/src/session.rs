@@ -52,11 +52,15 @@ pub struct RunFailure {
     /// Errors (and the warnings found with them), spans into
     /// [`Session::transcript`].
     pub diagnostics: Vec<Diagnostic>,
+    /// What the script printed before it failed, line by line.
     pub printed: Vec<String>,
     /// Where this run's text is in [`Session::transcript`].
     pub entry: Span,
 }
 
+/// A script session: the engine, its variables and functions, the robot
+/// and card settings and the motion compiler, kept between runs (see the
+/// module documentation). [`Session::run`] runs text in it.
 pub struct Session {
     factory: PmoEngine,
     engine: Engine,
@@ -73,6 +77,8 @@ pub struct Session {
 }
 
 impl Session {
+    /// A fresh session on an engine made by `factory` (its modules, host
+    /// functions and limits), the robot and card at their defaults.
     pub fn new(factory: &PmoEngine) -> Self {
         let state = StateHandle::default();
         let budget = Budget::new(factory.limits);
@@ -131,6 +137,21 @@ impl Session {
     /// Appends `source` (one statement or a whole file) to the transcript,
     /// translates and runs it. On error the session is as it was, except
     /// that the transcript keeps the failed text (its diagnostics point there).
+    ///
+    /// ```rust
+    /// use pmo_runtime::engine::PmoEngine;
+    /// use pmo_runtime::session::Session;
+    ///
+    /// let mut session = Session::new(&PmoEngine::new());
+    /// session.run("let y = 300 mm;").unwrap();
+    /// session.run("goto (y, 300 mm);").unwrap();
+    /// // An error names its code and leaves `y` and the pose as they were.
+    /// let failure = session.run("goto (y, nope);").unwrap_err();
+    /// assert!(failure.diagnostics[0].code.starts_with('E'));
+    /// assert!(session.run("y").is_ok());
+    /// // The motion so far is a pulse program: DDA cycles of pulse numbers.
+    /// assert!(session.program().unwrap().cycles() > 0);
+    /// ```
     pub fn run(&mut self, source: &str) -> Result<RunOutput, RunFailure> {
         let translated = self.transcript.translate(source);
         let index = self.transcript.entries().len() - 1;

@@ -16,10 +16,15 @@ pub const SWITCHES_LISTED: usize = 3;
 /// The figures people look at, and the JSON summary of `pmo compile`.
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
+    /// Program time: cycles × DDA period, s.
     pub duration_s: f64,
+    /// DDA cycles in the program.
     pub cycles: u64,
+    /// The DDA period asked for and the one the card makes.
     pub dda: DdaSummary,
+    /// Per card axis in use: net and peak pulses.
     pub axes: Vec<AxisSummary>,
+    /// Per move, in order.
     pub moves: Vec<MoveSummary>,
     /// The joint limits the program was planned for (absent in programs
     /// written before the header recorded them).
@@ -27,31 +32,46 @@ pub struct Summary {
     pub limits: Option<MotionLimits>,
 }
 
+/// The DDA period of a program.
 #[derive(Debug, Clone, Serialize)]
 pub struct DdaSummary {
+    /// Asked for by the script, s.
     pub requested_s: f64,
+    /// What the card makes of it (divisor × tick), s.
     pub period_s: f64,
+    /// The DDA time word written to the card.
     pub divisor: u32,
 }
 
+/// The pulses of one card axis over a program.
 #[derive(Debug, Clone, Serialize)]
 pub struct AxisSummary {
+    /// Card axis, 1–3.
     pub axis: u8,
+    /// The robot joint it drives, 1–3.
     pub joint: u8,
+    /// Sum of the signed pulse numbers: where the joint ends, pulses.
     pub net_pulses: i64,
+    /// Largest |pulse number| in one DDA cycle (at most the card's 2047).
     pub max_pulses_per_cycle: u32,
 }
 
+/// One move of a program.
 #[derive(Debug, Clone, Serialize)]
 pub struct MoveSummary {
+    /// Its profile (`cruise`, `time_optimal`, `constant_energy`, `speed`).
     pub profile: &'static str,
+    /// Its time, s.
     pub duration_s: f64,
+    /// Its DDA cycles.
     pub cycles: u64,
+    /// Net pulses per card axis.
     pub net_pulses: [i64; AXES],
     /// (λ in metres, from joint, to joint) for every change of dominant joint.
     pub dominance_switches: Vec<(f64, u8, u8)>,
     /// Peak |θ̇| and |θ̈| of joints 1–3 at the DDA samples (rad/s, rad/s²).
     pub peak_joint_velocity: [f64; 3],
+    /// Peak |θ̈| of joints 1–3, rad/s².
     pub peak_joint_acceleration: [f64; 3],
     /// `cruise` with acceleration limits: the transients' peak |θ̈| per joint
     /// (bounded by amax) apart from the cruising part's (not bounded by the
@@ -96,6 +116,7 @@ impl MoveSummary {
 const STILL_RAD_PER_S: f64 = 1e-9;
 
 impl Summary {
+    /// The summary of program `p`.
     pub fn of(p: &PulseProgram) -> Self {
         let net = p.net_pulses();
         let peak = p.peak_pulses_per_cycle();

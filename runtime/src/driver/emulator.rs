@@ -12,11 +12,14 @@ use crate::sim::{CycleEnd, Pcl832Model};
 /// The emulated card at an I/O base. Accesses outside its registers are I/O errors (a real bus
 /// would float), so a driver bug shows at once.
 pub struct Pcl832Emulator {
+    /// The I/O base address its registers decode at.
     pub base: u16,
+    /// The simulated card, servos and arm behind the registers.
     pub model: Pcl832Model,
 }
 
 impl Pcl832Emulator {
+    /// An emulated card at `base` over `model`.
     pub fn new(base: u16, model: Pcl832Model) -> Self {
         Pcl832Emulator { base, model }
     }

@@ -74,6 +74,7 @@ impl Pcl832<DevPort> {
 }
 
 impl<P: PortIo> Pcl832<P> {
+    /// A driver over any port I/O `io` (an emulator or a recorder in tests).
     pub fn new(io: P, config: Pcl832Config) -> Self {
         Pcl832 {
             io,
@@ -84,14 +85,17 @@ impl<P: PortIo> Pcl832<P> {
         }
     }
 
+    /// The port I/O underneath.
     pub fn io(&self) -> &P {
         &self.io
     }
 
+    /// The port I/O underneath, mutably (e.g. to inspect an emulator's model).
     pub fn io_mut(&mut self) -> &mut P {
         &mut self.io
     }
 
+    /// Gives the port I/O back (e.g. a [`RecordingPort`]'s log).
     pub fn into_io(self) -> P {
         self.io
     }

@@ -8,9 +8,13 @@ use crate::card::CardError;
 
 /// x86 port I/O at 16-bit port addresses.
 pub trait PortIo {
+    /// Reads a byte from `port`.
     fn inb(&mut self, port: u16) -> io::Result<u8>;
+    /// Writes byte `value` to `port`.
     fn outb(&mut self, port: u16, value: u8) -> io::Result<()>;
+    /// Reads a 16-bit word from `port`.
     fn inw(&mut self, port: u16) -> io::Result<u16>;
+    /// Writes the 16-bit word `value` to `port`.
     fn outw(&mut self, port: u16, value: u16) -> io::Result<()>;
     /// Waits for the DDA interrupt that ends the running cycle, due at `deadline`. User-space
     /// hardware access cannot see the card's IRQ, so the default sleeps until the deadline (the
@@ -52,6 +56,7 @@ pub struct DevPort {
 }
 
 impl DevPort {
+    /// Where Linux exposes the I/O port space.
     pub const PATH: &'static str = "/dev/port";
 
     /// Opens `/dev/port` read-write. Missing or forbidden gives [`CardError::NotPermitted`] with
@@ -60,6 +65,7 @@ impl DevPort {
         Self::open_path(Self::PATH)
     }
 
+    /// Opens `path` as the port space (a test may pass another file).
     pub fn open_path(path: &str) -> Result<Self, CardError> {
         match OpenOptions::new().read(true).write(true).open(path) {
             Ok(file) => Ok(DevPort { file }),
@@ -111,9 +117,13 @@ impl PortIo for DevPort {
 /// One port access, as recorded.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PortOp {
+    /// A byte read from the port.
     Inb(u16),
+    /// A byte written to the port.
     Outb(u16, u8),
+    /// A word read from the port.
     Inw(u16),
+    /// A word written to the port.
     Outw(u16, u16),
     /// A wait for the DDA interrupt.
     Wait,
@@ -147,11 +157,14 @@ impl PortIo for NullPort {
 /// Records every access, passing it on to an inner port (a [`NullPort`] by default).
 #[derive(Debug, Default)]
 pub struct RecordingPort<P = NullPort> {
+    /// The port the accesses go to.
     pub inner: P,
+    /// Every access so far, in order.
     pub ops: Vec<PortOp>,
 }
 
 impl<P: PortIo> RecordingPort<P> {
+    /// A recorder in front of `inner`, with an empty log.
     pub fn new(inner: P) -> Self {
         RecordingPort {
             inner,

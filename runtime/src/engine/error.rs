@@ -18,7 +18,9 @@ use rhai::{Dynamic, EvalAltResult, Position};
 /// A failure of a pmo function, pointing at its statement.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScriptError {
+    /// The catalogue entry (`E…` number, message template, help).
     pub code: &'static ErrorCode,
+    /// The values filled into the code's message template, in order.
     pub args: Vec<String>,
     /// Index into lang's source map; `None` if unknown.
     pub span_id: Option<usize>,
@@ -69,6 +71,7 @@ fn point_mm(p: &[f64; 3]) -> String {
 }
 
 impl ScriptError {
+    /// An error `code` with its message arguments `args`.
     pub fn new(code: &'static ErrorCode, args: &[&str]) -> Self {
         ScriptError {
             code,
@@ -88,11 +91,13 @@ impl ScriptError {
         }
     }
 
+    /// The message: the code's template filled with [`ScriptError::args`].
     pub fn message(&self) -> String {
         let args: Vec<&str> = self.args.iter().map(String::as_str).collect();
         self.code.message(&args)
     }
 
+    /// The help: this error's own, else the code's; `None` when neither has any.
     pub fn help_text(&self) -> Option<String> {
         let args: Vec<&str> = self.args.iter().map(String::as_str).collect();
         self.help
@@ -101,6 +106,7 @@ impl ScriptError {
             .filter(|h| !h.is_empty())
     }
 
+    /// Places the error at the statement with span id `id`, unless already placed.
     pub fn at(mut self, id: i64) -> Self {
         if self.span_id.is_none() {
             self.span_id = usize::try_from(id).ok();
@@ -108,6 +114,7 @@ impl ScriptError {
         self
     }
 
+    /// Replaces the code's help with `help`.
     pub fn help(mut self, help: impl Into<String>) -> Self {
         self.help = Some(help.into());
         self

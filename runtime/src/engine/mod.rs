@@ -36,7 +36,7 @@ mod point_math;
 pub mod printed;
 pub mod quantity;
 mod sandbox;
-pub mod settings;
+pub(crate) mod settings;
 mod sim_settings;
 pub mod state;
 
@@ -63,14 +63,20 @@ pub struct Limits {
     /// Heap bytes a run may add (E0908); enforced when the process counts its
     /// allocations ([`memory::CountingAllocator`], installed by `pmo`).
     pub max_memory: usize,
+    /// Nested function calls (Rhai's call levels; a deeper recursion is E0905).
     pub max_call_levels: usize,
+    /// Nesting of one expression at the top level.
     pub max_expr_depth: usize,
+    /// Nesting of one expression inside a function.
     pub max_function_expr_depth: usize,
     /// Sizes one built-in may create at once (`pad`, `blob`); without the
     /// counting allocator Rhai also checks them after every change (E0904).
     pub max_string_size: usize,
+    /// Elements of an array.
     pub max_array_size: usize,
+    /// Entries of an object map.
     pub max_map_size: usize,
+    /// Variables in scope at once.
     pub max_variables: usize,
 }
 
@@ -104,6 +110,7 @@ pub struct PmoEngine {
     modules: Arc<Modules>,
     /// The embedding host's functions and constants ([`PmoEngine::register_fn`]).
     host: host::HostItems,
+    /// The sandbox limits every session made from this factory gets.
     pub limits: Limits,
 }
 

@@ -21,6 +21,7 @@ use super::path::{ScriptPath, ScriptPoint, short_type};
 use super::quantity::{as_quantity, expect};
 use super::state::{MotionState, StateHandle};
 
+/// The motion profiles a `move` accepts, for messages and completion.
 pub const PROFILES: &[&str] = &["cruise", "time_optimal", "constant_energy", "speed"];
 
 /// A script closure as a speed law. The first failure is kept whole (a

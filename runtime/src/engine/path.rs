@@ -21,7 +21,9 @@ use super::state::{MotionState, StateHandle};
 /// A point literal: two coordinates (y, z) in the robot's plane, or (x, y, z).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScriptPoint {
+    /// x, y, z as written (quantities; lengths when it is resolved); x is unused when planar.
     pub coords: [Quantity; 3],
+    /// Written as (y, z): the point lies in the robot's plane `plane_x`.
     pub planar: bool,
 }
 
@@ -96,7 +98,7 @@ fn coord(v: &Dynamic, which: &str) -> Result<Quantity, ScriptError> {
     })
 }
 
-pub fn short_type(v: &Dynamic) -> String {
+pub(crate) fn short_type(v: &Dynamic) -> String {
     if v.is::<ScriptPath>() {
         "path".into()
     } else if v.is::<ScriptPoint>() {
@@ -125,8 +127,11 @@ pub fn short_type(v: &Dynamic) -> String {
 /// A finished path with the span id of each segment's statement.
 #[derive(Debug, Clone)]
 pub struct ScriptPath {
+    /// The name the `path` block gave it.
     pub name: ImmutableString,
+    /// The geometry: segments with their arc length λ, metres.
     pub path: Arc<Path>,
+    /// Span id of the statement of each segment, for diagnostics that point at it.
     pub segment_ids: Arc<[i64]>,
 }
 

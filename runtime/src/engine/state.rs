@@ -17,7 +17,9 @@ use super::error::ScriptError;
 
 /// Robot and card as the script has set them, and the compiler once motion began.
 pub struct MotionState {
+    /// The robot: geometry, joint limits, elbow/arm choice, resolution.
     pub robot: Robot,
+    /// The card: model, DDA period, axes with their joints, gears and gains.
     pub card: CardSetup,
     /// x of the plane planar points (y, z) lie in, metres.
     pub plane_x: f64,
@@ -119,6 +121,7 @@ impl std::fmt::Debug for StateHandle {
 }
 
 impl StateHandle {
+    /// Locks the state (a poisoned lock is taken over: the state stays usable).
     pub fn lock(&self) -> MutexGuard<'_, MotionState> {
         match self.0.lock() {
             Ok(g) => g,

@@ -32,6 +32,7 @@ pub struct CycleInfo {
 /// What an observer asks after a cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CycleControl {
+    /// Go on with the next cycle.
     Continue,
     /// A controlled stop along the path (feed hold).
     Hold,
@@ -71,6 +72,7 @@ struct Stats {
 }
 
 impl<C: Card> Executor<C> {
+    /// An executor over `card`, nothing configured yet.
     pub fn new(card: C) -> Self {
         Executor {
             card,
@@ -81,10 +83,12 @@ impl<C: Card> Executor<C> {
         }
     }
 
+    /// The card.
     pub fn card(&self) -> &C {
         &self.card
     }
 
+    /// The card, mutably (a test's emulator, a host's own state).
     pub fn card_mut(&mut self) -> &mut C {
         &mut self.card
     }

@@ -60,6 +60,7 @@ pub enum Pacing {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(default)]
 pub struct ExecOptions {
+    /// Fast (simulator) or one DDA period per cycle (real card).
     pub pacing: Pacing,
     /// Stop when |error counter| exceeds this (pulses); `None`: only the card's overflow stops.
     /// Default 1500, below the counter's ±2047 so the executor stops before the card faults.
@@ -103,8 +104,10 @@ impl Default for ExecOptions {
 /// Why a program was not run at all (nothing unsafe was sent to the card).
 #[derive(Debug, thiserror::Error)]
 pub enum ExecError {
+    /// The program breaks a card limit (DDA word, axis, gain, pulses per cycle).
     #[error("program rejected before execution: {0}")]
     Program(String),
+    /// The card refused its configuration (reset, gain, DDA time).
     #[error("configuring the card failed: {0}")]
     Configure(#[from] CardError),
 }
@@ -165,6 +168,19 @@ pub fn check_program(program: &PulseProgram) -> Result<(), ExecError> {
 }
 
 /// Runs `program` on the simulator with `params`, fast.
+///
+/// The simulator's card is wired as the program's header says and its arm
+/// starts at the program's first pose ([`SimCard::for_program`]).
+///
+/// ```rust
+/// use pmo_runtime::compile::{CompileOptions, compile};
+/// use pmo_runtime::exec::{ExecOptions, Outcome, simulate};
+///
+/// let compiled = compile("goto (300 mm, 300 mm);", &CompileOptions::default()).unwrap();
+/// let report = simulate(&compiled.program, compiled.sim.clone(), &ExecOptions::default()).unwrap();
+/// assert_eq!(report.outcome, Outcome::Completed);
+/// assert_eq!(report.cycles_run, compiled.program.cycles());
+/// ```
 pub fn simulate(
     program: &PulseProgram,
     params: SimParams,
@@ -191,6 +207,21 @@ pub fn run_on_pcl832(
 
 /// Runs `program` on `card`: configure, every cycle, settle, and leave the
 /// card safe (zero pulses, reset) whatever happened.
+///
+/// `card` is any [`Card`]: the real PCL-832 ([`crate::driver::Pcl832`]),
+/// the simulator, or a host's own implementation.
+///
+/// ```rust
+/// use pmo_runtime::compile::{CompileOptions, compile};
+/// use pmo_runtime::exec::{ExecOptions, execute};
+/// use pmo_runtime::sim::SimCard;
+///
+/// let compiled = compile("goto (300 mm, 300 mm);", &CompileOptions::default()).unwrap();
+/// let mut card = SimCard::for_program(&compiled.program, compiled.sim.clone());
+/// let report = execute(&mut card, &compiled.program, &ExecOptions::default()).unwrap();
+/// assert!(report.completed(), "{}", report.summary());
+/// assert!(report.card_left_safe);
+/// ```
 pub fn execute<C: Card>(
     card: &mut C,
     program: &PulseProgram,

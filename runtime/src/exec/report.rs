@@ -44,19 +44,38 @@ pub struct HoldReport {
 #[serde(rename_all = "snake_case", tag = "kind")]
 pub enum FaultKind {
     /// |error counter| above the executor's following-error limit.
-    FollowingError { axis: u8, error: i32, limit: u32 },
+    FollowingError {
+        /// Card axis, 1–3.
+        axis: u8,
+        /// The error counter, pulses.
+        error: i32,
+        /// [`ExecOptions::following_error_limit`](crate::exec::ExecOptions::following_error_limit), pulses.
+        limit: u32,
+    },
     /// The card's error counter overflowed (> ±2047); the card reset itself.
-    Overflow { axis: u8 },
+    Overflow {
+        /// Card axis, 1–3.
+        axis: u8,
+    },
     /// Real-time mode: the next cycle's pulses were not loaded before the cycle boundary.
-    MissedCycle { late_s: f64 },
+    MissedCycle {
+        /// How late the host was, s.
+        late_s: f64,
+    },
     /// The user asked to stop.
     Interrupted,
     /// Any other card error (I/O, not ready…), with its message.
-    Card { message: String },
+    Card {
+        /// The card error's text.
+        message: String,
+    },
     /// After settling, the error counter of `axis` is above the position tolerance.
     OffTarget {
+        /// Card axis, 1–3.
         axis: u8,
+        /// The error counter after settling, pulses.
         error: i32,
+        /// [`ExecOptions::position_tolerance`](crate::exec::ExecOptions::position_tolerance), pulses.
         tolerance: u32,
     },
 }
@@ -64,7 +83,9 @@ pub enum FaultKind {
 /// A fault and the DDA cycle (0-based) in which it happened.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Fault {
+    /// The DDA cycle, 0-based over the program (settling cycles follow its last).
     pub cycle: u64,
+    /// What happened.
     #[serde(flatten)]
     pub kind: FaultKind,
 }
@@ -142,6 +163,7 @@ pub struct Traces {
 /// The result of running a pulse program on a card or the simulator.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ExecutionReport {
+    /// How the execution ended.
     pub outcome: Outcome,
     /// Real DDA period, s.
     pub period_s: f64,
@@ -153,9 +175,11 @@ pub struct ExecutionReport {
     pub executed_time_s: f64,
     /// Settling cycles run after the program (zero pulses).
     pub settle_cycles_run: u64,
+    /// Per card axis: error counter statistics and the final error.
     pub axes: Vec<AxisReport>,
     /// Faults, in order; the first one stopped the motion.
     pub faults: Vec<Fault>,
+    /// How late the host woke after the cycle boundaries (real time).
     pub lateness: Lateness,
     /// Final joint angles minus the planned final angles, rad (simulator only).
     pub final_joint_error_rad: Option<[f64; 3]>,
@@ -164,6 +188,7 @@ pub struct ExecutionReport {
     /// The feed hold, when the user stopped the motion.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hold: Option<HoldReport>,
+    /// Per-cycle error counters and joint angles, when recorded.
     pub traces: Traces,
 }
 

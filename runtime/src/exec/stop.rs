@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicU8, Ordering};
 /// What has been asked of the running motion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum StopLevel {
+    /// Nothing asked: run on.
     Run,
     /// Decelerate along the path within the limits, then stop.
     Hold,
@@ -23,6 +24,7 @@ pub enum StopLevel {
 pub struct StopRequest(Arc<AtomicU8>);
 
 impl StopRequest {
+    /// A request at [`StopLevel::Run`].
     pub fn new() -> Self {
         Self::default()
     }
@@ -40,6 +42,7 @@ impl StopRequest {
         self.0.fetch_max(level as u8, Ordering::SeqCst);
     }
 
+    /// What has been asked so far.
     pub fn level(&self) -> StopLevel {
         match self.0.load(Ordering::Relaxed) {
             0 => StopLevel::Run,

@@ -18,6 +18,7 @@ pub struct CardStatus {
     pub joint_angles: Option<[f64; 3]>,
     /// The DDA period set on the card, s (0 before it is configured).
     pub period_s: f64,
+    /// The card has its gains and DDA time since the last reset.
     pub configured: bool,
 }
 
@@ -32,6 +33,7 @@ pub trait LiveCard: Send {
     ) -> Result<ExecutionReport, ExecError>;
     /// Zero pulses and a reset; the next run configures the card again.
     fn make_safe(&mut self) -> bool;
+    /// What the card reports for card axes `axes`.
     fn status(&mut self, axes: &[u8]) -> CardStatus;
 }
 

@@ -36,13 +36,18 @@ pub enum LiveTarget {
     Sim,
     /// The real PCL-832 through `/dev/port`, in real time; `base`: the I/O
     /// address (`None`: the script's `base`, 0x240 by default).
-    Pcl832 { base: Option<u16> },
+    Pcl832 {
+        /// The card's I/O base address, or `None` for the script's.
+        base: Option<u16>,
+    },
 }
 
 /// How a live session runs.
 #[derive(Debug, Clone)]
 pub struct LiveOptions {
+    /// The simulator or the real card.
     pub target: LiveTarget,
+    /// The sandbox limits of every statement.
     pub limits: Limits,
     /// Pulses an axis may end from its target after settling; more is a fault.
     pub position_tolerance: u32,
@@ -74,6 +79,7 @@ pub type CardFactory =
 pub struct LastMotion {
     /// Its cycles in the session's program.
     pub range: std::ops::Range<u64>,
+    /// How the card ran them.
     pub report: ExecutionReport,
 }
 
@@ -141,6 +147,7 @@ impl Live {
         self.progress.clone()
     }
 
+    /// The script session underneath (names, transcript, program so far).
     pub fn session(&self) -> &Session {
         &self.session
     }
@@ -161,6 +168,21 @@ impl Live {
     }
 
     /// Runs one statement (or a whole file's text) and executes what it moved.
+    ///
+    /// The card (the simulator by default) is opened at the first motion
+    /// and kept: the next statement's cycles start where this one's arm stopped.
+    ///
+    /// ```rust
+    /// use pmo_runtime::live::{Live, LiveOptions, ReplyStatus};
+    ///
+    /// let mut live = Live::new(LiveOptions::default());
+    /// let reply = live.submit("goto (300 mm, 300 mm);");
+    /// assert_eq!(reply.status, ReplyStatus::Ok, "{}", reply.headline);
+    /// assert!(reply.motion.unwrap().cycles > 0);
+    ///
+    /// let reply = live.submit("goto (nope, 300 mm);");
+    /// assert_eq!(reply.status, ReplyStatus::Error);
+    /// ```
     pub fn submit(&mut self, text: &str) -> Reply {
         self.stop.clear();
         let out = match self.session.run(text) {

@@ -12,6 +12,7 @@ use crate::exec::{ExecutionReport, Fault, HoldReport, Outcome};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ReplyStatus {
+    /// The statement ran (and its motion, if any, completed or was held).
     Ok,
     /// The statement has errors; the session is as it was before it.
     Error,
@@ -26,12 +27,16 @@ pub struct MotionReply {
     pub moves: Vec<&'static str>,
     /// Program cycles sent (a hold's included).
     pub cycles: u64,
+    /// Time of those cycles at the DDA period, s.
     pub duration_s: f64,
     /// Largest |following error| over the axes, pulses.
     pub max_following_error: u32,
+    /// How the motion ended.
     pub outcome: Outcome,
+    /// The feed hold, when the motion was stopped by the user.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hold: Option<HoldReport>,
+    /// The faults that stopped it, in order.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<Fault>,
     /// Joint angles θ1–θ3 where the compiler now stands, rad.
@@ -73,6 +78,7 @@ impl MotionReply {
 /// The answer to one statement.
 #[derive(Debug, Clone, Serialize)]
 pub struct Reply {
+    /// Ok, error or fault.
     pub status: ReplyStatus,
     /// The one line that answers first: `ok …`, `error[E…]: …` or `fault: …`.
     pub headline: String,
@@ -80,6 +86,7 @@ pub struct Reply {
     pub printed: Vec<String>,
     /// Errors and warnings, spans into the session's transcript.
     pub diagnostics: Vec<Diagnostic>,
+    /// The motion, when the statement moved.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub motion: Option<MotionReply>,
 }

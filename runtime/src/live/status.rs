@@ -108,16 +108,27 @@ impl fmt::Display for Status {
 /// The card and robot settings in force.
 #[derive(Debug, Clone, Serialize)]
 pub struct Settings {
+    /// The card model (`pcl832`).
     pub card: String,
+    /// The DDA period the script asked for, s.
     pub dda_requested_s: f64,
+    /// The DDA period the card makes of it (a whole divisor of its tick), s.
     pub dda_period_s: f64,
+    /// The card's I/O base address.
     pub base: u16,
+    /// Largest pulse number per axis and DDA cycle.
     pub max_pulses_per_cycle: u32,
+    /// The card axes in use: joint, gear, encoder, gain, direction.
     pub axes: Vec<pmo_stdlib::program::AxisHeader>,
+    /// Velocity limit of joints 1–3, rad/s.
     pub vmax: [f64; 3],
+    /// Acceleration limit of joints 1–3, rad/s² (`None`: no limit).
     pub amax: [Option<f64>; 3],
+    /// Path resolution: the step between DDA samples is planned in, m.
     pub resolution_m: f64,
+    /// Elbow choice (`up`, `down` or `auto`).
     pub elbow: String,
+    /// Arm choice (`left`, `right` or `auto`).
     pub arm: String,
 }
 

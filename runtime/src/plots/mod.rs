@@ -55,16 +55,29 @@ pub struct PlotOptions {
 /// Why the plots could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
+    /// A figure's file could not be written.
     #[error("cannot write plots to {}: {source}", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
+    /// The plotting library failed on a figure.
     #[error("drawing {} failed: {message}", path.display())]
-    Drawing { path: PathBuf, message: String },
+    Drawing {
+        /// The figure's file.
+        path: PathBuf,
+        /// The plotting library's error.
+        message: String,
+    },
+    /// The font compiled into pmo for the figures' text did not load.
     #[error("the plots' embedded font {tried} could not be loaded (a corrupt build?)")]
-    NoFont { tried: String },
+    NoFont {
+        /// The font that was tried.
+        tried: String,
+    },
 }
 
 /// A drawing failure inside one figure; the dispatcher adds the file name.

@@ -56,6 +56,7 @@ impl ArmModel for SimpleArm {
 /// The PUMA 560, joints 1–3 with the wrist locked, from `pmo_stdlib::dynamics`.
 #[derive(Debug, Clone, Default)]
 pub struct Puma560Arm {
+    /// Masses, inertias, gravity and friction of joints 1–3.
     pub dynamics: Puma560Dynamics,
 }
 

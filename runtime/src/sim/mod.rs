@@ -30,14 +30,17 @@ impl SimCard {
         }
     }
 
+    /// A simulator over a model set up by the caller.
     pub fn from_model(model: Pcl832Model) -> Self {
         SimCard { model }
     }
 
+    /// The model of card, servos and arm.
     pub fn model(&self) -> &Pcl832Model {
         &self.model
     }
 
+    /// The model, mutably (e.g. to disturb the arm in a test).
     pub fn model_mut(&mut self) -> &mut Pcl832Model {
         &mut self.model
     }

@@ -60,7 +60,12 @@ pub enum CycleEnd {
     /// The cycle ended normally; its index.
     Done(u64),
     /// An axis (1-based) overflowed during cycle `cycle`; the card reset itself.
-    Overflow { axis: u8, cycle: u64 },
+    Overflow {
+        /// Card axis, 1–3.
+        axis: u8,
+        /// The DDA cycle it happened in.
+        cycle: u64,
+    },
     /// The DDA was not running: nothing happened but time.
     Idle,
 }
@@ -159,18 +164,22 @@ impl Pcl832Model {
         self.error = [0; AXES];
     }
 
+    /// Sets the gain of 0-based axis `axis` (6 bits; higher bits are dropped).
     pub fn set_gain(&mut self, axis: usize, gain: u8) {
         self.gains[axis] = gain & 0x3F;
     }
 
+    /// Sets the DDA time word: period = divisor × the card's tick.
     pub fn set_divisor(&mut self, divisor: u16) {
         self.divisor = divisor;
     }
 
+    /// The DDA time word (0: not set).
     pub fn divisor(&self) -> u16 {
         self.divisor
     }
 
+    /// The DDA period the divisor gives, s.
     pub fn period_s(&self) -> f64 {
         period_for_divisor(self.divisor)
     }
@@ -194,10 +203,12 @@ impl Pcl832Model {
         true
     }
 
+    /// The error counter of 0-based axis `axis`, pulses.
     pub fn error_counter(&self, axis: usize) -> i32 {
         self.error[axis]
     }
 
+    /// The status of 0-based axis `axis`.
     pub fn status(&self, axis: usize) -> AxisStatus {
         AxisStatus {
             overflow: self.overflow[axis],
@@ -205,6 +216,7 @@ impl Pcl832Model {
         }
     }
 
+    /// Whether the DDA cycle generator is running.
     pub fn dda_running(&self) -> bool {
         self.running.is_some()
     }
