@@ -37,6 +37,7 @@
 // What a pmo function reports. `PMO_STATUS_OK` is 0; on any other status,
 // `pmo_last_error()` says what went wrong.
 typedef enum PmoStatus {
+  // It worked.
   PMO_STATUS_OK = 0,
   // The script has errors: the session's diagnostics JSON lists them.
   PMO_STATUS_SCRIPT_ERROR = 1,

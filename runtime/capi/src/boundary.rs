@@ -10,6 +10,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PmoStatus {
+    /// It worked.
     Ok = 0,
     /// The script has errors: the session's diagnostics JSON lists them.
     ScriptError = 1,

@@ -10,6 +10,8 @@
 //! reports failure as a [`PmoStatus`] with a message ([`pmo_last_error`]);
 //! nothing a host passes can abort it. See `docs/embedding.md`.
 
+#![warn(missing_docs)]
+
 mod boundary;
 mod handles;
 mod program;
