@@ -5,7 +5,7 @@
 //! In a session the code that failed may be a function an earlier entry
 //! defined: [`Maps`] reads each position through the map of its entry.
 //! Every code and its wording come from [`pmo_lang::codes`]. Messages made
-//! here pass through [`readable`]: no generated `__` name, no 300-digit number.
+//! here pass through `readable`: no generated `__` name, no 300-digit number.
 
 use pmo_lang::codes::{self, ErrorCode};
 use pmo_lang::user_words::{short_numbers, user_words};

@@ -3,7 +3,7 @@
 //!
 //! The REPL and embedders that drive the arm statement by statement use this.
 //! It is the same [`Session`] (language, sandbox, motion compiler) and the
-//! same [`Executor`](crate::exec::Executor) as `pmo run`; what it adds is
+//! same [`Executor`] as `pmo run`; what it adds is
 //! that the card stays between statements (gains, error counters, the
 //! simulated arm where it stopped) and that the compiler is kept where the
 //! arm really stopped: a held or faulted move is cut to the cycles sent.

@@ -4,8 +4,8 @@
 //! Every entry runs at once in one [`Live`] session (the card stays between
 //! entries) and gets one [`Answer`]: a headline (`ok …`, `error[E…]: …`,
 //! `fault: …`), then what the script printed and the rendered diagnostics.
-//! At a terminal the entries come from a line editor ([`helper`]); otherwise
-//! (or with `--json`) from standard input as whole entries ([`piped`]).
+//! At a terminal the entries come from a line editor (`helper`); otherwise
+//! (or with `--json`) from standard input as whole entries (`piped`).
 //! See docs/repl.md.
 
 mod answer;
