@@ -11,7 +11,7 @@ use serde::Serialize;
 use std::fmt::Write as _;
 
 /// How many dominance switches the text lists before "… and N more".
-pub const SWITCHES_LISTED: usize = 3;
+pub(crate) const SWITCHES_LISTED: usize = 3;
 
 /// The figures people look at, and the JSON summary of `pmo compile`.
 #[derive(Debug, Clone, Serialize)]

@@ -76,13 +76,13 @@ impl Budget {
     }
 
     /// Why the budget is spent, if it is.
-    pub fn spent(&self) -> Option<ScriptError> {
+    pub(crate) fn spent(&self) -> Option<ScriptError> {
         lock(&self.0.why).clone()
     }
 
     /// Counts one operation; the error to stop the script with once the
     /// budget is spent (the `on_progress` hook's token).
-    pub fn tick(&self) -> Option<Dynamic> {
+    pub(crate) fn tick(&self) -> Option<Dynamic> {
         let i = &*self.0;
         if i.spent.load(Ordering::Acquire) {
             return lock(&i.why).clone().map(Dynamic::from);

@@ -29,7 +29,7 @@ pub struct ScriptError {
 }
 
 /// What every registered function returns.
-pub type Res<T> = Result<T, Box<EvalAltResult>>;
+pub(crate) type Res<T> = Result<T, Box<EvalAltResult>>;
 
 fn mm(v: f64) -> String {
     format!("{:.3} mm", v * 1e3)
@@ -140,7 +140,7 @@ impl ScriptError {
     }
 
     /// A unit error, classified.
-    pub fn unit(e: UnitError) -> Self {
+    pub(crate) fn unit(e: UnitError) -> Self {
         match &e {
             UnitError::Unknown { unit, suggestion } => {
                 let help = match suggestion {
@@ -173,7 +173,7 @@ impl ScriptError {
     }
 
     /// A motion-core error, classified into lang's table.
-    pub fn motion(e: &MotionError) -> Self {
+    pub(crate) fn motion(e: &MotionError) -> Self {
         let whole = |code: &'static ErrorCode| ScriptError::say(code, e.to_string());
         match e {
             MotionError::Unit(u) => Self::unit(u.clone()),
@@ -329,7 +329,7 @@ impl ScriptError {
 
     /// A located motion error: the span of the segment it happened on when
     /// `segment_ids` knows it, else `id`.
-    pub fn located(e: &Located, id: i64, segment_ids: &[i64]) -> Self {
+    pub(crate) fn located(e: &Located, id: i64, segment_ids: &[i64]) -> Self {
         let err = Self::motion(&e.error);
         match e.at.and_then(|at| segment_ids.get(at.segment)) {
             Some(&seg) => err.at(seg),
@@ -366,7 +366,7 @@ impl From<ScriptError> for Box<EvalAltResult> {
 }
 
 /// `what` must be `expected`, found `found` (E0906).
-pub fn type_mismatch(what: &str, expected: &str, found: &str) -> ScriptError {
+pub(crate) fn type_mismatch(what: &str, expected: &str, found: &str) -> ScriptError {
     ScriptError::new(&codes::TYPE_MISMATCH, &[what, expected, found])
 }
 
@@ -391,7 +391,7 @@ fn number_fixed(x: f64, decimals: usize) -> String {
 }
 
 /// A number as a message shows it: `1e308`, not 309 digits.
-pub fn number(x: f64) -> String {
+pub(crate) fn number(x: f64) -> String {
     if x != 0.0 && !(1e-6..1e15).contains(&x.abs()) {
         format!("{x:e}")
     } else {
@@ -400,7 +400,7 @@ pub fn number(x: f64) -> String {
 }
 
 /// A card or setting value out of range (E0805).
-pub fn out_of_range(what: &str, value: &str, range: &str) -> ScriptError {
+pub(crate) fn out_of_range(what: &str, value: &str, range: &str) -> ScriptError {
     ScriptError::new(&codes::CARD_VALUE_RANGE, &[what, value, range])
 }
 

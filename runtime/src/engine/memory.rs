@@ -63,7 +63,7 @@ unsafe impl GlobalAlloc for CountingAllocator {
 }
 
 /// Heap bytes held by the whole process now (0 without the allocator).
-pub fn live_bytes() -> usize {
+pub(crate) fn live_bytes() -> usize {
     LIVE.load(Ordering::Relaxed)
 }
 

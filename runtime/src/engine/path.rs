@@ -2,7 +2,7 @@
 //!
 //! `__pt(y, z)` is a planar point, placed in the robot's plane when it is
 //! used (so a `plane` setting applies to every point); `__pt(x, y, z)` is a
-//! point in space. A `path` block builds a [`PathDraft`] segment by segment
+//! point in space. A `path` block builds a `PathDraft` segment by segment
 //! and finishes it into a [`ScriptPath`], which remembers the span id of each
 //! segment's statement so planner errors point at the segment.
 
@@ -137,7 +137,7 @@ pub struct ScriptPath {
 
 /// A path being built by its `path` block.
 #[derive(Debug, Clone)]
-pub struct PathDraft {
+pub(crate) struct PathDraft {
     name: ImmutableString,
     builder: Option<PathBuilder>,
     segment_ids: Vec<i64>,
@@ -236,7 +236,7 @@ fn pt(coords: &[&Dynamic]) -> Res<ScriptPoint> {
 }
 
 /// Registers points, path building and path properties.
-pub fn register(m: &mut Module) {
+pub(crate) fn register(m: &mut Module) {
     m.set_custom_type::<ScriptPoint>("Point");
     m.set_custom_type::<ScriptPath>("Path");
     m.set_custom_type::<PathDraft>("PathDraft");

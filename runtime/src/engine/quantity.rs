@@ -13,7 +13,7 @@ use pmo_lang::codes;
 use super::error::{Res, ScriptError, type_mismatch};
 
 /// A number or a quantity, as a quantity; `None` for anything else.
-pub fn as_quantity(v: &Dynamic) -> Option<Quantity> {
+pub(crate) fn as_quantity(v: &Dynamic) -> Option<Quantity> {
     if let Some(q) = v.read_lock::<Quantity>() {
         return Some(*q);
     }
@@ -24,7 +24,7 @@ pub fn as_quantity(v: &Dynamic) -> Option<Quantity> {
 }
 
 /// `v` as a quantity of dimension `dim` in SI, named `what` in errors.
-pub fn expect(v: &Dynamic, dim: Dim, what: &str) -> Result<f64, ScriptError> {
+pub(crate) fn expect(v: &Dynamic, dim: Dim, what: &str) -> Result<f64, ScriptError> {
     let q = as_quantity(v).ok_or_else(|| {
         type_mismatch(
             what,
@@ -135,7 +135,7 @@ macro_rules! binary {
 }
 
 /// Registers the `Quantity` type, `__q` and the arithmetic.
-pub fn register(m: &mut Module) {
+pub(crate) fn register(m: &mut Module) {
     m.set_custom_type::<Quantity>("Quantity");
     reg!(m, "__q", |v: f64, unit: &str| make(v, unit));
     reg!(m, "__q", |v: i64, unit: &str| make(v as f64, unit));

@@ -52,7 +52,7 @@ impl Default for MotionState {
 
 impl MotionState {
     /// The settings without the compiler (for a session's checkpoint).
-    pub fn settings_clone(&self) -> MotionState {
+    pub(crate) fn settings_clone(&self) -> MotionState {
         MotionState {
             robot: self.robot.clone(),
             card: self.card.clone(),
@@ -65,19 +65,19 @@ impl MotionState {
     }
 
     /// Whether points are (x, y, z): joint 1 is on a card axis.
-    pub fn in_space(&self) -> bool {
+    pub(crate) fn in_space(&self) -> bool {
         self.card.axes.iter().any(|a| a.joint == 1)
     }
 
     /// Whether the first motion statement has run (the compiler exists).
-    pub fn started(&self) -> bool {
+    pub(crate) fn started(&self) -> bool {
         self.compiler.is_some()
     }
 
     /// Fails once motion has begun for a setting that cannot change then:
     /// `what` names it, `why` says what it fixed (see
     /// [`pmo_stdlib::compiler::fixed_difference`]).
-    pub fn fixed_after_motion(&self, what: &str, why: &str) -> Result<(), ScriptError> {
+    pub(crate) fn fixed_after_motion(&self, what: &str, why: &str) -> Result<(), ScriptError> {
         if self.started() {
             Err(ScriptError::new(&codes::SETTING_FIXED, &[what, why]))
         } else {
@@ -88,7 +88,7 @@ impl MotionState {
     /// The compiler, created from the current settings at the first motion;
     /// later, it takes the settings changed since the last move (a gain, the
     /// DDA period, the joint limits), recorded at the cycle they apply from.
-    pub fn compiler(&mut self) -> Result<&mut MotionCompiler, ScriptError> {
+    pub(crate) fn compiler(&mut self) -> Result<&mut MotionCompiler, ScriptError> {
         if let Some(c) = self.compiler.as_mut() {
             c.apply_settings(&self.robot, &self.card)
                 .map_err(|e| ScriptError::motion(&e.error))?;
@@ -131,20 +131,20 @@ impl StateHandle {
 
     /// The state of the session running `ctx`; fails inside a speed law,
     /// where the move being planned holds it.
-    pub fn of(ctx: &NativeCallContext) -> Result<StateHandle, ScriptError> {
+    pub(crate) fn of(ctx: &NativeCallContext) -> Result<StateHandle, ScriptError> {
         ctx.tag()
             .and_then(|t| t.clone().try_cast::<StateHandle>())
             .ok_or_else(|| ScriptError::new(&codes::INTERNAL, &["this engine has no motion state"]))
     }
 
     /// The limits of the engine running `ctx` (the defaults if it has no state).
-    pub fn limits(ctx: &NativeCallContext) -> Limits {
+    pub(crate) fn limits(ctx: &NativeCallContext) -> Limits {
         Self::of(ctx).map(|h| h.1).unwrap_or_default()
     }
 
     /// Runs `f` on the locked state; a motion statement inside a speed law
     /// (the state is locked by the move) is an error instead of a deadlock.
-    pub fn with<T>(
+    pub(crate) fn with<T>(
         ctx: &NativeCallContext,
         f: impl FnOnce(&mut MotionState) -> Result<T, ScriptError>,
     ) -> Result<T, ScriptError> {

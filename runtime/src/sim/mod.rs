@@ -5,6 +5,8 @@
 //! Everything is deterministic: the same program and parameters give the same trace, bit for bit.
 
 pub mod arm;
+// Test and bench fixtures, not API.
+#[doc(hidden)]
 pub mod demo;
 pub mod model;
 pub mod params;
