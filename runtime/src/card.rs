@@ -71,7 +71,7 @@ pub enum CardError {
     Overflow {
         /// Card axis, 1–3.
         axis: u8,
-        /// The DDA cycle it happened in, counted from the DDA's start.
+        /// The DDA cycle it happened in, counted since the card's reset.
         cycle: u64,
     },
     /// More pulses than the card can output in one cycle; nothing was written.

@@ -52,7 +52,7 @@ pub struct AxisSummary {
     pub joint: u8,
     /// Sum of the signed pulse numbers: where the joint ends, pulses.
     pub net_pulses: i64,
-    /// Largest |pulse number| in one DDA cycle (at most the card's 2047).
+    /// Largest |pulse number| in one DDA cycle (at most the card block's `max_pulses`).
     pub max_pulses_per_cycle: u32,
 }
 

@@ -63,11 +63,11 @@ pub struct Limits {
     /// Heap bytes a run may add (E0908); enforced when the process counts its
     /// allocations ([`memory::CountingAllocator`], installed by `pmo`).
     pub max_memory: usize,
-    /// Nested function calls (Rhai's call levels; a deeper recursion is E0905).
+    /// Nested function calls (a deeper recursion is E0903).
     pub max_call_levels: usize,
-    /// Nesting of one expression at the top level.
+    /// Nesting depth of one expression at the top level (E0903).
     pub max_expr_depth: usize,
-    /// Nesting of one expression inside a function.
+    /// Nesting depth of one expression inside a function (E0903).
     pub max_function_expr_depth: usize,
     /// Sizes one built-in may create at once (`pad`, `blob`); without the
     /// counting allocator Rhai also checks them after every change (E0904).

@@ -112,7 +112,7 @@ pub struct Settings {
     pub card: String,
     /// The DDA period the script asked for, s.
     pub dda_requested_s: f64,
-    /// The DDA period the card makes of it (a whole divisor of its tick), s.
+    /// The DDA period the card makes of it (a whole number of its ticks), s.
     pub dda_period_s: f64,
     /// The card's I/O base address.
     pub base: u16,
@@ -124,9 +124,9 @@ pub struct Settings {
     pub vmax: [f64; 3],
     /// Acceleration limit of joints 1–3, rad/s² (`None`: no limit).
     pub amax: [Option<f64>; 3],
-    /// Path resolution: the step between DDA samples is planned in, m.
+    /// Sampling step along paths (`resolution`), m.
     pub resolution_m: f64,
-    /// Elbow choice (`up`, `down` or `auto`).
+    /// Elbow choice (`upper`, `lower` or `auto`).
     pub elbow: String,
     /// Arm choice (`left`, `right` or `auto`).
     pub arm: String,
