@@ -18,7 +18,9 @@ use rhai::{Dynamic, EvalAltResult, Position};
 /// A failure of a pmo function, pointing at its statement.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScriptError {
+    /// The catalogue entry (`E…` number, message template, help).
     pub code: &'static ErrorCode,
+    /// The values filled into the code's message template, in order.
     pub args: Vec<String>,
     /// Index into lang's source map; `None` if unknown.
     pub span_id: Option<usize>,
@@ -27,7 +29,7 @@ pub struct ScriptError {
 }
 
 /// What every registered function returns.
-pub type Res<T> = Result<T, Box<EvalAltResult>>;
+pub(crate) type Res<T> = Result<T, Box<EvalAltResult>>;
 
 fn mm(v: f64) -> String {
     format!("{:.3} mm", v * 1e3)
@@ -69,6 +71,7 @@ fn point_mm(p: &[f64; 3]) -> String {
 }
 
 impl ScriptError {
+    /// An error `code` with its message arguments `args`.
     pub fn new(code: &'static ErrorCode, args: &[&str]) -> Self {
         ScriptError {
             code,
@@ -88,11 +91,13 @@ impl ScriptError {
         }
     }
 
+    /// The message: the code's template filled with [`ScriptError::args`].
     pub fn message(&self) -> String {
         let args: Vec<&str> = self.args.iter().map(String::as_str).collect();
         self.code.message(&args)
     }
 
+    /// The help: this error's own, else the code's; `None` when neither has any.
     pub fn help_text(&self) -> Option<String> {
         let args: Vec<&str> = self.args.iter().map(String::as_str).collect();
         self.help
@@ -101,6 +106,7 @@ impl ScriptError {
             .filter(|h| !h.is_empty())
     }
 
+    /// Places the error at the statement with span id `id`, unless already placed.
     pub fn at(mut self, id: i64) -> Self {
         if self.span_id.is_none() {
             self.span_id = usize::try_from(id).ok();
@@ -108,6 +114,7 @@ impl ScriptError {
         self
     }
 
+    /// Replaces the code's help with `help`.
     pub fn help(mut self, help: impl Into<String>) -> Self {
         self.help = Some(help.into());
         self
@@ -133,7 +140,7 @@ impl ScriptError {
     }
 
     /// A unit error, classified.
-    pub fn unit(e: UnitError) -> Self {
+    pub(crate) fn unit(e: UnitError) -> Self {
         match &e {
             UnitError::Unknown { unit, suggestion } => {
                 let help = match suggestion {
@@ -166,7 +173,7 @@ impl ScriptError {
     }
 
     /// A motion-core error, classified into lang's table.
-    pub fn motion(e: &MotionError) -> Self {
+    pub(crate) fn motion(e: &MotionError) -> Self {
         let whole = |code: &'static ErrorCode| ScriptError::say(code, e.to_string());
         match e {
             MotionError::Unit(u) => Self::unit(u.clone()),
@@ -322,7 +329,7 @@ impl ScriptError {
 
     /// A located motion error: the span of the segment it happened on when
     /// `segment_ids` knows it, else `id`.
-    pub fn located(e: &Located, id: i64, segment_ids: &[i64]) -> Self {
+    pub(crate) fn located(e: &Located, id: i64, segment_ids: &[i64]) -> Self {
         let err = Self::motion(&e.error);
         match e.at.and_then(|at| segment_ids.get(at.segment)) {
             Some(&seg) => err.at(seg),
@@ -359,7 +366,7 @@ impl From<ScriptError> for Box<EvalAltResult> {
 }
 
 /// `what` must be `expected`, found `found` (E0906).
-pub fn type_mismatch(what: &str, expected: &str, found: &str) -> ScriptError {
+pub(crate) fn type_mismatch(what: &str, expected: &str, found: &str) -> ScriptError {
     ScriptError::new(&codes::TYPE_MISMATCH, &[what, expected, found])
 }
 
@@ -384,7 +391,7 @@ fn number_fixed(x: f64, decimals: usize) -> String {
 }
 
 /// A number as a message shows it: `1e308`, not 309 digits.
-pub fn number(x: f64) -> String {
+pub(crate) fn number(x: f64) -> String {
     if x != 0.0 && !(1e-6..1e15).contains(&x.abs()) {
         format!("{x:e}")
     } else {
@@ -393,7 +400,7 @@ pub fn number(x: f64) -> String {
 }
 
 /// A card or setting value out of range (E0805).
-pub fn out_of_range(what: &str, value: &str, range: &str) -> ScriptError {
+pub(crate) fn out_of_range(what: &str, value: &str, range: &str) -> ScriptError {
     ScriptError::new(&codes::CARD_VALUE_RANGE, &[what, value, range])
 }
 

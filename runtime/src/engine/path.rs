@@ -2,7 +2,7 @@
 //!
 //! `__pt(y, z)` is a planar point, placed in the robot's plane when it is
 //! used (so a `plane` setting applies to every point); `__pt(x, y, z)` is a
-//! point in space. A `path` block builds a [`PathDraft`] segment by segment
+//! point in space. A `path` block builds a `PathDraft` segment by segment
 //! and finishes it into a [`ScriptPath`], which remembers the span id of each
 //! segment's statement so planner errors point at the segment.
 
@@ -21,7 +21,9 @@ use super::state::{MotionState, StateHandle};
 /// A point literal: two coordinates (y, z) in the robot's plane, or (x, y, z).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScriptPoint {
+    /// x, y, z as written (quantities; lengths when it is resolved); x is unused when planar.
     pub coords: [Quantity; 3],
+    /// Written as (y, z): the point lies in the robot's plane `plane_x`.
     pub planar: bool,
 }
 
@@ -96,7 +98,7 @@ fn coord(v: &Dynamic, which: &str) -> Result<Quantity, ScriptError> {
     })
 }
 
-pub fn short_type(v: &Dynamic) -> String {
+pub(crate) fn short_type(v: &Dynamic) -> String {
     if v.is::<ScriptPath>() {
         "path".into()
     } else if v.is::<ScriptPoint>() {
@@ -125,14 +127,17 @@ pub fn short_type(v: &Dynamic) -> String {
 /// A finished path with the span id of each segment's statement.
 #[derive(Debug, Clone)]
 pub struct ScriptPath {
+    /// The name the `path` block gave it.
     pub name: ImmutableString,
+    /// The geometry: segments with their arc length λ, metres.
     pub path: Arc<Path>,
+    /// Span id of the statement of each segment, for diagnostics that point at it.
     pub segment_ids: Arc<[i64]>,
 }
 
 /// A path being built by its `path` block.
 #[derive(Debug, Clone)]
-pub struct PathDraft {
+pub(crate) struct PathDraft {
     name: ImmutableString,
     builder: Option<PathBuilder>,
     segment_ids: Vec<i64>,
@@ -231,7 +236,7 @@ fn pt(coords: &[&Dynamic]) -> Res<ScriptPoint> {
 }
 
 /// Registers points, path building and path properties.
-pub fn register(m: &mut Module) {
+pub(crate) fn register(m: &mut Module) {
     m.set_custom_type::<ScriptPoint>("Point");
     m.set_custom_type::<ScriptPath>("Path");
     m.set_custom_type::<PathDraft>("PathDraft");

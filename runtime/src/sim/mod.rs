@@ -5,6 +5,8 @@
 //! Everything is deterministic: the same program and parameters give the same trace, bit for bit.
 
 pub mod arm;
+// Test and bench fixtures, not API.
+#[doc(hidden)]
 pub mod demo;
 pub mod model;
 pub mod params;
@@ -30,14 +32,17 @@ impl SimCard {
         }
     }
 
+    /// A simulator over a model set up by the caller.
     pub fn from_model(model: Pcl832Model) -> Self {
         SimCard { model }
     }
 
+    /// The model of card, servos and arm.
     pub fn model(&self) -> &Pcl832Model {
         &self.model
     }
 
+    /// The model, mutably (e.g. to disturb the arm in a test).
     pub fn model_mut(&mut self) -> &mut Pcl832Model {
         &mut self.model
     }
