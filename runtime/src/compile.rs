@@ -55,6 +55,42 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<CompileOutput, 
     compile_with(&PmoEngine::new(), source, options)
 }
 
+/// Why [`compile_file`] gave no program.
+#[derive(Debug)]
+pub enum FileError {
+    /// The file could not be read.
+    Read(std::io::Error),
+    /// The script has errors: diagnostics with spans into the file's text.
+    Script(RunFailure),
+}
+
+/// Compiles the script in the file at `path` (read as UTF-8, lossily: lang
+/// reports the replacement characters), its hash in the program's header.
+///
+/// ```
+/// use pmo_runtime::compile::{CompileOptions, FileError, compile_file};
+/// use pmo_runtime::engine::PmoEngine;
+///
+/// let fig3 = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/fig3.pmo");
+/// let out = compile_file(&PmoEngine::new(), fig3.as_ref(), &CompileOptions::default()).unwrap();
+/// assert!(out.program.header.source_hash.is_some());
+/// let missing = compile_file(&PmoEngine::new(), "no/such.pmo".as_ref(), &CompileOptions::default());
+/// assert!(matches!(missing, Err(FileError::Read(_))));
+/// ```
+pub fn compile_file(
+    engine: &PmoEngine,
+    path: &std::path::Path,
+    options: &CompileOptions,
+) -> Result<CompileOutput, FileError> {
+    let bytes = std::fs::read(path).map_err(FileError::Read)?;
+    let source = String::from_utf8_lossy(&bytes);
+    let options = CompileOptions {
+        source_hash: Some(source_hash(&source)),
+        ..options.clone()
+    };
+    compile_with(engine, &source, &options).map_err(FileError::Script)
+}
+
 /// Compiles `source` with the modules of `engine`.
 pub fn compile_with(
     engine: &PmoEngine,

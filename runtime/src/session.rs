@@ -96,6 +96,36 @@ impl Session {
         }
     }
 
+    /// A fresh session with the host's own robot and card instead of the
+    /// defaults (a later `robot` or `card` block still changes them). Fails
+    /// with E0920 once a motion ran: they fixed the pulses sent.
+    ///
+    /// ```
+    /// use pmo_runtime::engine::PmoEngine;
+    /// use pmo_runtime::session::Session;
+    /// use pmo_stdlib::reference::{paper_robot, space_card};
+    ///
+    /// let mut session = Session::new(&PmoEngine::new());
+    /// session.configure(paper_robot(), space_card()).unwrap();
+    /// // With joint 1 on a card axis, points are (x, y, z).
+    /// session.run("goto (200 mm, 400 mm, 300 mm);").unwrap();
+    /// assert!(session.configure(paper_robot(), space_card()).is_err());
+    /// ```
+    pub fn configure(
+        &mut self,
+        robot: pmo_stdlib::robot::Robot,
+        card: pmo_stdlib::compiler::CardSetup,
+    ) -> Result<(), crate::engine::ScriptError> {
+        let mut s = self.state.lock();
+        s.fixed_after_motion(
+            "the robot and card set by the host",
+            pmo_stdlib::compiler::COUNTS_PULSES,
+        )?;
+        s.robot = robot;
+        s.card = card;
+        Ok(())
+    }
+
     /// The shared motion state (robot, card, compiler).
     pub fn state(&self) -> &StateHandle {
         &self.state
