@@ -1,30 +1,28 @@
 //! The live session: statements executed as they come, on a card that stays.
 
+mod common;
+
 use pmo_runtime::exec::{Outcome, StopLevel};
 use pmo_runtime::live::{Live, LiveOptions, ReplyStatus};
 
-const SETUP: &str = r#"
-robot puma560 {
-    plane x = -149.09 mm;
-    elbow up;
-    joint 2 { vmax 0.5 rad/s; amax 1 rad/s^2; }
-    joint 3 { vmax 0.5 rad/s; amax 1 rad/s^2; }
-}
-card pcl832 {
-    dda 15 ms;
-    axis 2 { joint 2; gear 107.36; encoder 800;  gain 8; }
-    axis 3 { joint 3; gear 53.69;  encoder 1000; gain 8; }
-}
+/// The paper's robot and card, and a two-segment path.
+fn setup() -> String {
+    format!(
+        "{}{}",
+        common::PAPER_SETUP,
+        r#"
 path weld {
     from (150 mm, 350 mm);
     line to (450 mm, 350 mm);
     arc  to (666.506 mm, 225 mm) radius 250 mm cw;
 }
-"#;
+"#
+    )
+}
 
 fn live() -> Live {
     let mut live = Live::new(LiveOptions::default());
-    let r = live.submit(SETUP);
+    let r = live.submit(&setup());
     assert_eq!(
         r.status,
         ReplyStatus::Ok,

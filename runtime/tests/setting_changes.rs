@@ -1,24 +1,20 @@
 //! Settings changed between moves in a file reach the card at their cycle,
 //! through the driver's own port writes, and change what the loop does.
 
+mod common;
+
 use pmo_runtime::compile::{CompileOptions, compile};
 use pmo_runtime::driver::{Pcl832, Pcl832Config, Pcl832Emulator, PortOp, RecordingPort};
 use pmo_runtime::exec::{ExecOptions, execute};
 use pmo_runtime::sim::{Pcl832Model, SimParams};
 use pmo_stdlib::program::{PulseProgram, Setting};
 
-const SCRIPT: &str = r#"
-robot puma560 {
-    plane x = -149.09 mm;
-    elbow up;
-    joint 2 { vmax 0.5 rad/s; amax 1 rad/s^2; }
-    joint 3 { vmax 0.5 rad/s; amax 1 rad/s^2; }
-}
-card pcl832 {
-    dda 15 ms;
-    axis 2 { joint 2; gear 107.36; encoder 800;  gain 8; }
-    axis 3 { joint 3; gear 53.69;  encoder 1000; gain 8; }
-}
+/// Two moves at gain 8, then 16, then a third at a 10 ms DDA cycle.
+fn script() -> String {
+    format!(
+        "{}{}",
+        common::PAPER_SETUP,
+        r#"
 path out { from (150 mm, 350 mm); line to (450 mm, 350 mm); }
 path back { from (450 mm, 350 mm); line to (150 mm, 350 mm); }
 goto out.start;
@@ -27,10 +23,14 @@ card pcl832 { axis 2 { gain 16; } axis 3 { gain 16; } }
 move back time_optimal;
 card pcl832 { dda 10 ms; }
 move out time_optimal;
-"#;
+"#
+    )
+}
 
 fn program() -> PulseProgram {
-    compile(SCRIPT, &CompileOptions::default()).unwrap().program
+    compile(&script(), &CompileOptions::default())
+        .unwrap()
+        .program
 }
 
 /// Runs on the driver over the register-level emulator, recording every port access.
@@ -115,7 +115,7 @@ fn doubling_the_gain_halves_the_following_error() {
 
 #[test]
 fn a_fixed_setting_after_motion_is_a_located_error() {
-    let script = SCRIPT.replace(
+    let script = script().replace(
         "card pcl832 { dda 10 ms; }",
         "card pcl832 { axis 2 { encoder 500; } }",
     );

@@ -7,7 +7,7 @@ mod common;
 use std::path::PathBuf;
 use std::process::Command;
 
-use common::{lib_dir, repo};
+use common::{compile_c, lib_dir, repo, run_host};
 
 use pmo_runtime::compile::{CompileOptions, compile};
 
@@ -62,52 +62,20 @@ fn check(stdout: &str) {
 
 #[test]
 fn a_c_program_linked_against_libpmo_sees_the_rust_figures() {
-    let lib = lib_dir();
     let out = std::env::temp_dir().join(format!("pmo-c-host-{}", std::process::id()));
-    let cc = Command::new("gcc")
-        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-o"])
-        .arg(&out)
-        .arg(repo().join("runtime/capi/tests/hosts/fig3.c"))
-        .arg("-I")
-        .arg(repo().join("runtime/capi/include"))
-        .arg("-L")
-        .arg(&lib)
-        .arg("-lpmo")
-        .output()
-        .expect("gcc runs");
-    assert!(
-        cc.status.success(),
-        "gcc: {}",
-        String::from_utf8_lossy(&cc.stderr)
-    );
-    let run = Command::new(&out)
-        .arg(fig3())
-        .env("LD_LIBRARY_PATH", &lib)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&run.stdout);
-    assert!(
-        run.status.success(),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    compile_c(&repo().join("runtime/capi/tests/hosts/fig3.c"), &out);
+    let stdout = run_host(Command::new(&out).arg(fig3()));
     check(&stdout);
     assert!(stdout.contains(&format!("version={}", env!("CARGO_PKG_VERSION"))));
 }
 
 #[test]
 fn python_through_ctypes_sees_the_rust_figures() {
-    let run = Command::new("python3")
-        .arg(repo().join("runtime/capi/tests/hosts/fig3_ctypes.py"))
-        .arg(lib_dir().join("libpmo.so"))
-        .arg(fig3())
-        .output()
-        .expect("python3 runs");
-    let stdout = String::from_utf8_lossy(&run.stdout);
-    assert!(
-        run.status.success(),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&run.stderr)
+    let stdout = run_host(
+        Command::new("python3")
+            .arg(repo().join("runtime/capi/tests/hosts/fig3_ctypes.py"))
+            .arg(lib_dir().join("libpmo.so"))
+            .arg(fig3()),
     );
     check(&stdout);
 }

@@ -134,11 +134,10 @@ impl Program {
         let traj = &self.program.trajectory;
         let t: Vec<f64> = traj.iter().map(|s| s.t).collect();
         let lambda: Vec<f64> = traj.iter().map(|s| s.lambda.unwrap_or(f64::NAN)).collect();
-        let q = Array2::from_shape_vec((traj.len(), 3), traj.iter().flat_map(|s| s.q).collect())
-            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        let q: Vec<[f64; 3]> = traj.iter().map(|s| s.q).collect();
         Ok((
             t.into_pyarray(py).into_any(),
-            q.into_pyarray(py).into_any(),
+            rows_of_three(py, &q)?,
             lambda.into_pyarray(py).into_any(),
         ))
     }
@@ -164,6 +163,16 @@ impl Program {
             self.program.moves.len()
         )
     }
+}
+
+/// Per-cycle triples (joint angles, error counters) as an n × 3 numpy array.
+fn rows_of_three<'py, T: numpy::Element + Copy>(
+    py: Python<'py>,
+    rows: &[[T; 3]],
+) -> PyResult<Bound<'py, PyAny>> {
+    let a = Array2::from_shape_vec((rows.len(), 3), rows.iter().flatten().copied().collect())
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    Ok(a.into_pyarray(py).into_any())
 }
 
 /// How the simulator executed a program.
@@ -208,19 +217,13 @@ impl Report {
     /// Error counters per cycle, cycles × 3 (card axes 1–3), pulses.
     #[getter]
     fn following_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let e = &self.report.traces.error;
-        let a = Array2::from_shape_vec((e.len(), 3), e.iter().flatten().copied().collect())
-            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-        Ok(a.into_pyarray(py).into_any())
+        rows_of_three(py, &self.report.traces.error)
     }
 
     /// Simulated θ1–θ3 at the end of each cycle, cycles × 3, rad.
     #[getter]
     fn joint_angles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let q = &self.report.traces.joint_angles;
-        let a = Array2::from_shape_vec((q.len(), 3), q.iter().flatten().copied().collect())
-            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-        Ok(a.into_pyarray(py).into_any())
+        rows_of_three(py, &self.report.traces.joint_angles)
     }
 
     /// The report as JSON, without the per-cycle traces.

@@ -43,3 +43,19 @@ pub fn run_with_input(command: &mut Command, input: &str) -> (i32, String, Strin
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// The paper's robot (planar, elbow up, with acceleration limits) and card,
+/// for scripts that add their paths and moves.
+pub const PAPER_SETUP: &str = r#"
+robot puma560 {
+    plane x = -149.09 mm;
+    elbow up;
+    joint 2 { vmax 0.5 rad/s; amax 1 rad/s^2; }
+    joint 3 { vmax 0.5 rad/s; amax 1 rad/s^2; }
+}
+card pcl832 {
+    dda 15 ms;
+    axis 2 { joint 2; gear 107.36; encoder 800;  gain 8; }
+    axis 3 { joint 3; gear 53.69;  encoder 1000; gain 8; }
+}
+"#;

@@ -31,3 +31,40 @@ pub fn lib_dir() -> PathBuf {
     );
     dir
 }
+
+/// Compiles the C program `source` with gcc against `pmo.h` and libpmo, strictly
+/// (`-Wall -Wextra -Werror`), into the executable `out`.
+pub fn compile_c(source: &Path, out: &Path) {
+    let cc = Command::new("gcc")
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-o"])
+        .arg(out)
+        .arg(source)
+        .arg("-I")
+        .arg(repo().join("runtime/capi/include"))
+        .arg("-L")
+        .arg(lib_dir())
+        .arg("-lpmo")
+        .output()
+        .expect("gcc runs");
+    assert!(
+        cc.status.success(),
+        "gcc: {}",
+        String::from_utf8_lossy(&cc.stderr)
+    );
+}
+
+/// Runs a host program with libpmo on its library path; its standard output,
+/// after checking that it succeeded.
+pub fn run_host(command: &mut Command) -> String {
+    let run = command
+        .env("LD_LIBRARY_PATH", lib_dir())
+        .output()
+        .expect("the host runs");
+    let stdout = String::from_utf8_lossy(&run.stdout).into_owned();
+    assert!(
+        run.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    stdout
+}
