@@ -7,6 +7,7 @@
 mod check;
 mod compile;
 mod files;
+mod generate;
 mod progress;
 mod run;
 
@@ -138,6 +139,14 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Print a completion script for a shell, e.g.
+    /// `pmo completions bash > /etc/bash_completion.d/pmo`.
+    Completions {
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page (roff), e.g. `pmo man > ~/.local/share/man/man1/pmo.1`.
+    Man,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -199,6 +208,8 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
             };
             run::run(&file, &options, &limits, out)
         }
+        Command::Completions { shell } => generate::completions(shell, out),
+        Command::Man => generate::man_page(out),
         // The REPL talks to the terminal as it goes: nothing is captured.
         Command::Repl {
             file,
