@@ -69,8 +69,15 @@ impl Transcript {
     /// entry's own text, as a REPL does for an earlier statement).
     pub fn entry_at(&self, offset: usize) -> Option<(usize, &Entry)> {
         let i = self.entries.partition_point(|e| e.span.end <= offset);
-        let e = self.entries.get(i).filter(|e| e.span.start <= offset)?;
-        Some((i, e))
+        match self.entries.get(i).filter(|e| e.span.start <= offset) {
+            Some(e) => Some((i, e)),
+            // The end of the transcript ("found the end of the file") is the last entry's.
+            None => {
+                let last = self.entries.len().checked_sub(1)?;
+                let e = &self.entries[last];
+                (e.span.end == offset).then_some((last, e))
+            }
+        }
     }
 
     /// The user span of span id `id`, whichever entry it belongs to.
@@ -100,7 +107,9 @@ mod tests {
         assert_eq!(t.entry_at(0).map(|(i, _)| i), Some(0));
         assert_eq!(t.entry_at(10).map(|(i, _)| i), Some(1));
         assert_eq!(t.entry_at(39).map(|(i, _)| i), Some(2));
-        assert!(t.entry_at(40).is_none());
+        // "found the end of the file" is at the end of the last entry.
+        assert_eq!(t.entry_at(40).map(|(i, _)| i), Some(2));
+        assert!(t.entry_at(41).is_none());
     }
 
     #[test]

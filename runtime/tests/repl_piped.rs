@@ -117,9 +117,15 @@ fn a_file_runs_first_and_keeps_its_definitions() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("defs.pmo");
     std::fs::write(&file, "let pitch = 8;\nfn twice(x) { 2 * x }\n").unwrap();
-    let (code, out, _) = repl(&[file.to_str().unwrap()], "twice(pitch)\n");
+    let (code, out, _) = repl(
+        &[file.to_str().unwrap()],
+        "twice(pitch)\ngoto (400 mm, 300 mm)\n",
+    );
     assert_eq!(code, 0);
-    assert_eq!(headlines(&out), ["ok", "ok 16"]);
+    assert_eq!(headlines(&out)[..2], ["ok", "ok 16"]);
+    // An error at the end of a typed entry points into that entry, not the file.
+    assert!(out.contains("[repl:1:"), "{out}");
+    assert!(!out.contains("fn twice"), "{out}");
 }
 
 #[test]

@@ -25,7 +25,10 @@ pub fn run(handler: &mut Handler, color: bool) -> Result<(), String> {
         .build();
     let mut editor: Editor<ReplHelper, DefaultHistory> =
         Editor::with_config(config).map_err(|e| e.to_string())?;
-    editor.set_helper(Some(ReplHelper::new(Words::new(&PmoEngine::new()), color)));
+    let mut helper = ReplHelper::new(Words::new(&PmoEngine::new()), color);
+    // A FILE given to `pmo repl` ran already: its names complete from the start.
+    helper.names = handler.names();
+    editor.set_helper(Some(helper));
     super::interrupt::install_or_warn();
     let history = History::open(&mut editor);
     loop {
