@@ -3,7 +3,7 @@
 mod common;
 
 use pmo_runtime::exec::{Outcome, StopLevel};
-use pmo_runtime::live::{Live, LiveOptions, ReplyStatus};
+use pmo_runtime::live::{Live, LiveOptions, Reply, ReplyStatus};
 
 /// The paper's robot and card, and a two-segment path.
 fn setup() -> String {
@@ -20,9 +20,8 @@ path weld {
     )
 }
 
-fn live() -> Live {
-    let mut live = Live::new(LiveOptions::default());
-    let r = live.submit(&setup());
+/// Fails with the reply's headline and diagnostics unless it is `ok`.
+fn assert_ok(r: &Reply) {
     assert_eq!(
         r.status,
         ReplyStatus::Ok,
@@ -30,6 +29,12 @@ fn live() -> Live {
         r.headline,
         r.diagnostics
     );
+}
+
+fn live() -> Live {
+    let mut live = Live::new(LiveOptions::default());
+    let r = live.submit(&setup());
+    assert_ok(&r);
     live
 }
 
@@ -66,13 +71,7 @@ fn a_gain_change_between_moves_reaches_the_card_and_changes_the_following_error(
     let low = live.submit("move weld time_optimal;").motion.unwrap();
     live.submit("goto weld.start;");
     let r = live.submit("card pcl832 { axis 2 { gain 16; } axis 3 { gain 16; } }");
-    assert_eq!(
-        r.status,
-        ReplyStatus::Ok,
-        "{}: {:?}",
-        r.headline,
-        r.diagnostics
-    );
+    assert_ok(&r);
     let high = live.submit("move weld time_optimal;").motion.unwrap();
     let program = live.program().unwrap();
     assert_eq!(program.changes.len(), 2, "{:?}", program.changes);
