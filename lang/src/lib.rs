@@ -23,6 +23,7 @@ pub mod highlight;
 mod hoist;
 pub mod lexer;
 pub mod line_index;
+pub mod outline;
 pub mod parser;
 pub mod render;
 pub mod source_map;

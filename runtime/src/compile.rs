@@ -7,7 +7,8 @@ use pmo_stdlib::program::PulseProgram;
 use serde::Serialize;
 
 use crate::diagnostics;
-use crate::engine::{Limits, PmoEngine};
+use crate::engine::{Interrupt, Limits, PmoEngine};
+use crate::facts::Facts;
 use crate::session::{RunFailure, Session};
 
 pub use crate::summary::{AxisSummary, DdaSummary, MoveSummary, Summary};
@@ -19,6 +20,9 @@ pub struct CompileOptions {
     pub limits: Option<Limits>,
     /// Recorded in the program header (e.g. a hash of the source file).
     pub source_hash: Option<String>,
+    /// Raised by another thread, it stops the compile with E0905 (an
+    /// editor's check made stale by a newer edit).
+    pub interrupt: Option<Interrupt>,
 }
 
 /// A compiled script.
@@ -34,6 +38,9 @@ pub struct CompileOutput {
     pub sim: crate::sim::SimParams,
     /// The card's I/O base address the script set (`base`), checked.
     pub base: u16,
+    /// Which statement made each move, and the paths defined, spans into
+    /// the source (what an editor shows on hover).
+    pub facts: Facts,
 }
 
 /// Compiles `source` with a fresh engine (see [`compile_with`] to reuse one).
@@ -101,8 +108,12 @@ pub fn compile_with(
     if let Some(l) = options.limits {
         engine.limits = l;
     }
+    if let Some(i) = &options.interrupt {
+        engine.interrupt = i.clone();
+    }
     let mut session = Session::new(&engine);
     let out = session.run(source)?;
+    let facts = session.facts();
     let (sim, base) = {
         let s = session.state().lock();
         (s.sim.clone(), s.base)
@@ -128,6 +139,7 @@ pub fn compile_with(
         printed: out.printed,
         sim,
         base,
+        facts,
     })
 }
 

@@ -72,6 +72,7 @@ pub mod diagnostics;
 pub mod driver;
 pub mod engine;
 pub mod exec;
+pub mod facts;
 pub mod live;
 pub mod plots;
 #[doc(hidden)]

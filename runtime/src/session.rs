@@ -26,7 +26,9 @@ use pmo_stdlib::program::PulseProgram;
 use rhai::{AST, Dynamic, Engine, Scope};
 
 use crate::diagnostics::{self, Maps};
+use crate::engine::path::ScriptPath;
 use crate::engine::{Budget, PmoEngine, Printed, ScriptError, StateHandle};
+use crate::facts::{Facts, MotionFact, PathFact};
 
 /// The stack a script runs on: twice what the deepest script the default
 /// limits allow needs in a debug build (64 calls, each 32 expressions deep).
@@ -81,7 +83,7 @@ impl Session {
     /// functions and limits), the robot and card at their defaults.
     pub fn new(factory: &PmoEngine) -> Self {
         let state = StateHandle::default();
-        let budget = Budget::new(factory.limits);
+        let budget = Budget::watching(factory.limits, factory.interrupt.clone());
         let printed = Printed::default();
         Session {
             engine: factory.instance_printing(state.clone(), &budget, &printed),
@@ -306,6 +308,36 @@ impl Session {
         ))
     }
 
+    /// The moves so far with the statements that made them, and the paths
+    /// in scope (see [`crate::facts`]).
+    pub fn facts(&self) -> Facts {
+        let s = self.state.lock();
+        let moves = s
+            .compiler
+            .as_ref()
+            .map_or(&[][..], |c| &c.program().moves[..]);
+        let motions = moves
+            .iter()
+            .zip(&s.origins)
+            .filter_map(|(record, &id)| {
+                let span = self.transcript.span(usize::try_from(id).ok()?)?;
+                Some(MotionFact {
+                    span,
+                    record: record.clone(),
+                })
+            })
+            .collect();
+        let mut paths: Vec<PathFact> = latest_only(&self.scope)
+            .iter_raw()
+            .filter_map(|(name, _, value)| {
+                let p = value.read_lock::<ScriptPath>()?;
+                Some(PathFact::of(name, &p.path))
+            })
+            .collect();
+        paths.sort_by(|a, b| a.name.cmp(&b.name));
+        Facts { motions, paths }
+    }
+
     /// The program so far (an empty one if nothing moved yet).
     pub fn program(&self) -> Result<PulseProgram, ScriptError> {
         let mut s = self.state.lock();
@@ -313,7 +345,7 @@ impl Session {
     }
 
     /// Ends the session: the pulse program of everything run.
-    pub fn finish(self) -> Result<PulseProgram, ScriptError> {
+    pub fn finish(&mut self) -> Result<PulseProgram, ScriptError> {
         let mut s = self.state.lock();
         s.compiler()?;
         s.compiler

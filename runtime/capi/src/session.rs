@@ -43,6 +43,7 @@ impl PmoSession {
         let options = CompileOptions {
             limits: Some(self.engine.limits),
             source_hash: Some(source_hash(source)),
+            ..Default::default()
         };
         match compile_with(&self.engine, source, &options) {
             Ok(compiled) => {

@@ -313,6 +313,7 @@ pub(crate) fn compile_file(
     let options = crate::compile::CompileOptions {
         source_hash: Some(crate::compile::source_hash(&source)),
         limits: Some(*limits),
+        ..Default::default()
     };
     match crate::compile::compile(&source, &options) {
         Ok(c) => {

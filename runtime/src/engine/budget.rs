@@ -24,6 +24,30 @@ use super::memory;
 /// The clock is read every this many operations (about a microsecond of script).
 const CLOCK_EVERY: u64 = 64;
 
+/// A flag another thread raises to stop a script: an editor's check that a
+/// newer edit made stale, a host's cancel button. Once raised, every run of
+/// a session watching it fails with E0905 at its next operation, until
+/// [`Interrupt::reset`].
+#[derive(Debug, Clone, Default)]
+pub struct Interrupt(Arc<AtomicBool>);
+
+impl Interrupt {
+    /// Asks the script to stop.
+    pub fn raise(&self) {
+        self.0.store(true, Ordering::Release);
+    }
+
+    /// Lets later runs go on.
+    pub fn reset(&self) {
+        self.0.store(false, Ordering::Release);
+    }
+
+    /// Whether it was raised.
+    pub fn is_raised(&self) -> bool {
+        self.0.load(Ordering::Acquire)
+    }
+}
+
 /// What one script run may still use; cheap to clone (shared).
 #[derive(Clone)]
 pub struct Budget(Arc<Inner>);
@@ -36,6 +60,7 @@ struct Inner {
     baseline: AtomicUsize,
     spent: AtomicBool,
     why: Mutex<Option<ScriptError>>,
+    interrupt: Interrupt,
 }
 
 impl std::fmt::Debug for Budget {
@@ -50,6 +75,11 @@ impl std::fmt::Debug for Budget {
 impl Budget {
     /// A full budget under `limits`, its clock started now.
     pub fn new(limits: Limits) -> Self {
+        Self::watching(limits, Interrupt::default())
+    }
+
+    /// A full budget that also ends when `interrupt` is raised.
+    pub fn watching(limits: Limits, interrupt: Interrupt) -> Self {
         Budget(Arc::new(Inner {
             limits,
             operations: AtomicU64::new(0),
@@ -57,6 +87,7 @@ impl Budget {
             baseline: AtomicUsize::new(memory::live_bytes()),
             spent: AtomicBool::new(false),
             why: Mutex::new(None),
+            interrupt,
         }))
     }
 
@@ -95,6 +126,9 @@ impl Budget {
     }
 
     fn exceeded(&self, n: u64) -> Option<ScriptError> {
+        if self.0.interrupt.is_raised() {
+            return Some(ScriptError::new(&codes::INTERRUPTED, &[]));
+        }
         let l = &self.0.limits;
         if l.max_operations > 0 && n > l.max_operations {
             return Some(

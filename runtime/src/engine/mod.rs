@@ -47,7 +47,7 @@ use rhai::packages::{Package, StandardPackage};
 use rhai::{Engine, Module, OptimizationLevel, Shared};
 
 pub use at_hand::VALUES_AT_HAND;
-pub use budget::Budget;
+pub use budget::{Budget, Interrupt};
 pub use error::ScriptError;
 pub use motion::PROFILES;
 pub use printed::Printed;
@@ -112,6 +112,9 @@ pub struct PmoEngine {
     host: host::HostItems,
     /// The sandbox limits every session made from this factory gets.
     pub limits: Limits,
+    /// Raised, it stops the runs of every session made from this factory
+    /// (see [`Interrupt`]).
+    pub interrupt: Interrupt,
 }
 
 impl Default for PmoEngine {
@@ -139,6 +142,7 @@ impl PmoEngine {
             }),
             host: host::HostItems::default(),
             limits: Limits::default(),
+            interrupt: Interrupt::default(),
         }
     }
 

@@ -93,7 +93,7 @@ fn do_move(
         .at(id)
     })?;
     let mut failure = None;
-    let result = StateHandle::with(ctx, |s| {
+    let result = StateHandle::motion(ctx, id, |s| {
         let c = s.compiler()?;
         let r = match profile {
             "cruise" => c.move_path(&p.path, Profile::Cruise).map(|_| ()),
@@ -239,19 +239,19 @@ pub fn register(m: &mut Module) {
                        id: i64,
                        target: Dynamic|
      -> Res<()> {
-        Ok(StateHandle::with(&ctx, |s| goto(s, &target)).map_err(|e| e.at(id))?)
+        Ok(StateHandle::motion(&ctx, id, |s| goto(s, &target)).map_err(|e| e.at(id))?)
     });
     reg!(m, "__goto_by", |ctx: NativeCallContext,
                           id: i64,
                           by: Dynamic|
      -> Res<()> {
-        Ok(StateHandle::with(&ctx, |s| goto_by(s, &by)).map_err(|e| e.at(id))?)
+        Ok(StateHandle::motion(&ctx, id, |s| goto_by(s, &by)).map_err(|e| e.at(id))?)
     });
     reg!(m, "__wait", |ctx: NativeCallContext,
                        id: i64,
                        t: Dynamic|
      -> Res<()> {
-        Ok(StateHandle::with(&ctx, |s| {
+        Ok(StateHandle::motion(&ctx, id, |s| {
             let t = expect(&t, Dim::TIME, "the time of a wait")?;
             s.compiler()?
                 .wait(t)
@@ -261,7 +261,7 @@ pub fn register(m: &mut Module) {
         .map_err(|e| e.at(id))?)
     });
     reg!(m, "__home", |ctx: NativeCallContext, id: i64| -> Res<()> {
-        Ok(StateHandle::with(&ctx, |s| {
+        Ok(StateHandle::motion(&ctx, id, |s| {
             let home = s.robot.home;
             s.compiler()?
                 .goto_joints(home)

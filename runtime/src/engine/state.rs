@@ -31,6 +31,10 @@ pub struct MotionState {
     pub compiler: Option<MotionCompiler>,
     /// Simulator parameters the card block overrides (used by `pmo run`).
     pub sim: crate::sim::SimParams,
+    /// The span id of the statement that made each of the compiler's moves,
+    /// in order (−1 for a move made outside a statement): what an editor
+    /// shows a move's duration against.
+    pub origins: Vec<i64>,
 }
 
 impl Default for MotionState {
@@ -46,6 +50,7 @@ impl Default for MotionState {
             dda_id: None,
             compiler: None,
             sim: crate::sim::SimParams::default(),
+            origins: Vec::new(),
         }
     }
 }
@@ -61,12 +66,20 @@ impl MotionState {
             dda_id: self.dda_id,
             compiler: None,
             sim: self.sim.clone(),
+            origins: self.origins.clone(),
         }
     }
 
     /// Whether points are (x, y, z): joint 1 is on a card axis.
     pub(crate) fn in_space(&self) -> bool {
         self.card.axes.iter().any(|a| a.joint == 1)
+    }
+
+    /// How many moves the compiler holds.
+    fn moves(&self) -> usize {
+        self.compiler
+            .as_ref()
+            .map_or(0, |c| c.program().moves.len())
     }
 
     /// Whether the first motion statement has run (the compiler exists).
@@ -161,5 +174,22 @@ impl StateHandle {
             }
         };
         f(&mut guard)
+    }
+
+    /// [`StateHandle::with`] for a motion statement with span id `id`: the
+    /// moves `f` adds to the compiler are recorded as made by `id`.
+    pub(crate) fn motion<T>(
+        ctx: &NativeCallContext,
+        id: i64,
+        f: impl FnOnce(&mut MotionState) -> Result<T, ScriptError>,
+    ) -> Result<T, ScriptError> {
+        Self::with(ctx, |s| {
+            let before = s.moves();
+            let out = f(s)?;
+            let after = s.moves();
+            s.origins.resize(before, -1);
+            s.origins.resize(after, id);
+            Ok(out)
+        })
     }
 }
