@@ -74,6 +74,7 @@ pub mod engine;
 pub mod exec;
 pub mod facts;
 pub mod live;
+pub mod lsp;
 pub mod plots;
 #[doc(hidden)]
 pub mod repl;

@@ -18,7 +18,7 @@ mod quantity;
 
 pub use dim::Dim;
 pub use parse::{UNIT_NAMES, parse_unit, simple_unit, suggest_unit, suggest_units};
-pub use quantity::Quantity;
+pub use quantity::{Quantity, fmt_number};
 
 /// Why a unit could not be read or a quantity could not be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -147,6 +147,14 @@ pub enum Command {
     },
     /// Print the man page (roff), e.g. `pmo man > ~/.local/share/man/man1/pmo.1`.
     Man,
+    /// Serve the Language Server Protocol on stdin/stdout, for editors:
+    /// diagnostics as you type (the same as `pmo check`), hover, completion,
+    /// symbols, go to definition. See docs/editors.md.
+    Lsp {
+        /// Accepted for clients that pass it; stdio is the only transport.
+        #[arg(long)]
+        stdio: bool,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -210,7 +218,13 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
         }
         Command::Completions { shell } => generate::completions(shell, out),
         Command::Man => generate::man_page(out),
-        // The REPL talks to the terminal as it goes: nothing is captured.
+        // The REPL and the language server talk to the terminal or the
+        // editor as they go: nothing is captured.
+        Command::Lsp { .. } => crate::lsp::serve(
+            std::io::BufReader::new(std::io::stdin()),
+            std::io::stdout(),
+            limits,
+        ),
         Command::Repl {
             file,
             card,

@@ -16,6 +16,13 @@ impl Names {
         }
     }
 
+    /// Names found otherwise (an editor's outline of a file not run).
+    pub fn from_list(mut names: Vec<String>) -> Self {
+        names.sort();
+        names.dedup();
+        Names { names }
+    }
+
     pub fn iter(&self) -> impl Iterator<Item = &str> {
         self.names.iter().map(String::as_str)
     }

@@ -69,6 +69,13 @@ impl Words {
         }
     }
 
+    /// Whether `word` is one of the units offered.
+    pub fn is_unit(&self, word: &str) -> bool {
+        self.units
+            .binary_search_by(|u| u.as_str().cmp(word))
+            .is_ok()
+    }
+
     /// The start of the word before `pos` in `text` and the words it may complete to.
     pub fn complete(&self, text: &str, pos: usize, names: &Names) -> (usize, Vec<String>) {
         let pos = floor_char_boundary(text, pos);

@@ -182,7 +182,7 @@ fn overflow(op: &str) -> UnitError {
 /// A number for people: up to 9 significant digits (hiding the binary
 /// rounding of unit conversions), no trailing zeros, exponent form only for
 /// very large or small magnitudes.
-pub(crate) fn fmt_number(v: f64) -> String {
+pub fn fmt_number(v: f64) -> String {
     if !v.is_finite() {
         return if v.is_nan() {
             "NaN".into()

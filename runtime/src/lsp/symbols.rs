@@ -1,0 +1,53 @@
+//! Document symbols (the outline: robot, card, paths, moves, functions,
+//! variables) and go to definition, from lang's [`pmo_lang::outline`].
+
+use lsp_types::{DocumentSymbol, Location, SymbolKind as Kind, Uri};
+use pmo_lang::outline::{Symbol, SymbolKind, definition, outline};
+
+use super::document::{Document, Encoding};
+
+/// The outline of `doc`, nested as written.
+pub fn document_symbols(doc: &Document, enc: Encoding) -> Vec<DocumentSymbol> {
+    outline(&doc.text)
+        .iter()
+        .map(|s| symbol(s, doc, enc))
+        .collect()
+}
+
+#[allow(deprecated)] // `deprecated` is a field every DocumentSymbol must fill.
+fn symbol(s: &Symbol, doc: &Document, enc: Encoding) -> DocumentSymbol {
+    let (kind, detail) = match s.kind {
+        SymbolKind::Robot => (Kind::OBJECT, "robot"),
+        SymbolKind::Card => (Kind::OBJECT, "card"),
+        SymbolKind::Path => (Kind::STRUCT, "path"),
+        SymbolKind::Motion => (Kind::EVENT, "motion"),
+        SymbolKind::Function => (Kind::FUNCTION, "fn"),
+        SymbolKind::Variable => (Kind::VARIABLE, "let"),
+        SymbolKind::Constant => (Kind::CONSTANT, "const"),
+    };
+    let children: Vec<DocumentSymbol> = s.children.iter().map(|c| symbol(c, doc, enc)).collect();
+    DocumentSymbol {
+        name: if s.name.is_empty() {
+            "?".into()
+        } else {
+            s.name.clone()
+        },
+        detail: Some(detail.into()),
+        kind,
+        tags: None,
+        deprecated: None,
+        range: doc.range(s.span, enc),
+        selection_range: doc.range(s.name_span, enc),
+        children: (!children.is_empty()).then_some(children),
+    }
+}
+
+/// Where the path, function or variable named at `offset` was defined.
+pub fn goto_definition(
+    uri: &Uri,
+    doc: &Document,
+    offset: usize,
+    enc: Encoding,
+) -> Option<Location> {
+    definition(&doc.text, offset).map(|span| Location::new(uri.clone(), doc.range(span, enc)))
+}
