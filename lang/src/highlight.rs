@@ -26,7 +26,7 @@ pub enum TokenClass {
 /// Words that are motion keywords where a statement starts or inside a
 /// motion statement (`to`, `radius`, profiles, settings' words are
 /// highlighted as motion keywords only in that position).
-const MOTION_WORDS: &[&str] = &[
+pub const MOTION_WORDS: &[&str] = &[
     "to",
     "by",
     "radius",
