@@ -242,15 +242,18 @@ mod grammar {
         }
     }
 
-    /// The words of the `\b(?:a|b|c)\b` alternations in the grammar's regexes.
+    /// The words of the `\b(?:a|b|c)\b` and `\b(a|b|c)\b` alternations in the
+    /// grammar's regexes. (`lang/tests/grammar_words.rs` runs the grammar on
+    /// every word in its place; this is the quick check.)
     fn words(patterns: &[String]) -> BTreeSet<String> {
         let mut out = BTreeSet::new();
         for p in patterns {
             let mut rest = p.as_str();
-            while let Some(i) = rest.find("(?:") {
-                rest = &rest[i + 3..];
-                let end = rest.find(')').unwrap_or(rest.len());
-                for w in rest[..end].split('|') {
+            while let Some(i) = rest.find('(') {
+                rest = &rest[i + 1..];
+                let body = rest.strip_prefix("?:").unwrap_or(rest);
+                let end = body.find(')').unwrap_or(body.len());
+                for w in body[..end].split('|') {
                     if !w.is_empty() && w.chars().all(|c| c.is_alphanumeric() || c == '_') {
                         out.insert(w.to_string());
                     }
