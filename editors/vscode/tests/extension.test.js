@@ -121,6 +121,12 @@ test("package.json: language, grammar, snippets, settings, entry point", () => {
   assert.deepEqual(props["pmo.server.extraArgs"].default, []);
   assert.equal(props["pmo.trace.server"].default, "off");
   assert.ok(pkg.contributes.commands.some((c) => c.command === "pmo.restartServer"));
+  // pmo lsp's own semantic token types (runtime/src/lsp/semantic.rs): motion and unit
+  const types = Object.fromEntries(pkg.contributes.semanticTokenTypes.map((t) => [t.id, t.superType]));
+  assert.deepEqual(types, { motion: "keyword", unit: "type" });
+  const scopes = pkg.contributes.semanticTokenScopes[0];
+  assert.equal(scopes.language, "pmo");
+  assert.deepEqual(Object.keys(scopes.scopes).sort(), ["motion", "unit"]);
   // vscode-languageclient's own engine must be satisfied by ours (same or newer minimum)
   const lc = JSON.parse(fs.readFileSync(path.join(root, "node_modules/vscode-languageclient/package.json"), "utf8"));
   const min = (range) => range.replace(/^[\^~>=]+/, "").split(".").map(Number);
