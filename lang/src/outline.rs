@@ -84,10 +84,14 @@ pub fn flatten(symbols: &[Symbol]) -> Vec<&Symbol> {
 /// function, wherever it is (functions are visible before their `fn`).
 pub fn definition(source: &str, offset: usize) -> Option<Span> {
     let name = name_at(source, offset)?;
-    let symbols = outline(source);
-    let candidates: Vec<&Symbol> = flatten(&symbols)
+    definition_in(&outline(source), name.text(source), offset)
+}
+
+/// [`definition`] of `name` used at `offset`, in an outline already made.
+pub fn definition_in(symbols: &[Symbol], name: &str, offset: usize) -> Option<Span> {
+    let candidates: Vec<&Symbol> = flatten(symbols)
         .into_iter()
-        .filter(|s| s.kind.is_named_value() && s.name == name.text(source))
+        .filter(|s| s.kind.is_named_value() && s.name == name)
         .collect();
     candidates
         .iter()

@@ -3,7 +3,7 @@
 //! names the document defines before the cursor (functions anywhere).
 
 use lsp_types::{CompletionItem, CompletionItemKind, CompletionTextEdit, Range, TextEdit};
-use pmo_lang::outline::{SymbolKind, flatten, outline};
+use pmo_lang::outline::{SymbolKind, flatten};
 
 use super::document::{Document, Encoding};
 use crate::repl::{Names, Words};
@@ -14,8 +14,7 @@ pub fn complete(
     offset: usize,
     enc: Encoding,
 ) -> Vec<CompletionItem> {
-    let symbols = outline(&doc.text);
-    let defined: Vec<(String, SymbolKind)> = flatten(&symbols)
+    let defined: Vec<(String, SymbolKind)> = flatten(doc.outline())
         .into_iter()
         .filter(|s| {
             s.kind.is_named_value() && (s.kind == SymbolKind::Function || s.name_span.end < offset)

@@ -3,8 +3,12 @@
 //! (what lang's spans are) and LSP's line/character in the negotiated
 //! encoding (UTF-16 code units unless the client offers UTF-8).
 
+use std::cell::OnceCell;
+
 use lsp_types::{Position, Range, TextDocumentContentChangeEvent};
 use pmo_lang::Span;
+use pmo_lang::outline::Symbol;
+use pmo_lang::token::Tok;
 
 /// How a position's `character` counts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,11 +26,16 @@ impl Encoding {
     }
 }
 
+/// An open document. Its tokens and outline are made on the first request
+/// that needs them after an edit and kept until the next (on 5000 lines a
+/// parse is 5 ms, and an editor asks for symbols, tokens and hovers in a row).
 #[derive(Debug, Clone)]
 pub struct Document {
     pub text: String,
     pub version: i32,
     line_starts: Vec<usize>,
+    tokens: OnceCell<Vec<Tok>>,
+    outline: OnceCell<Vec<Symbol>>,
 }
 
 impl Document {
@@ -35,15 +44,31 @@ impl Document {
             text,
             version,
             line_starts: Vec::new(),
+            tokens: OnceCell::new(),
+            outline: OnceCell::new(),
         };
         d.index();
         d
     }
 
     fn index(&mut self) {
+        self.tokens = OnceCell::new();
+        self.outline = OnceCell::new();
         self.line_starts = std::iter::once(0)
             .chain(self.text.match_indices('\n').map(|(i, _)| i + 1))
             .collect();
+    }
+
+    /// The text's tokens, comments included.
+    pub fn tokens(&self) -> &[Tok] {
+        self.tokens
+            .get_or_init(|| pmo_lang::lexer::lex(&self.text).tokens)
+    }
+
+    /// The text's outline ([`pmo_lang::outline`]).
+    pub fn outline(&self) -> &[Symbol] {
+        self.outline
+            .get_or_init(|| pmo_lang::outline::outline(&self.text))
     }
 
     /// Applies one change (a range replaced, or the whole text). Ranges out

@@ -4,14 +4,19 @@
 //! alone; paths and moves from the last check of this very version.
 
 use pmo_lang::Span;
-use pmo_lang::token::TokKind;
+use pmo_lang::token::{Tok, TokKind};
 use pmo_stdlib::units::{fmt_number, parse_unit};
 
 use crate::facts::{Facts, MotionFact, PathFact};
 
-/// The hover text (Markdown) at byte `offset` of `text`, and the span it is about.
-pub fn hover(text: &str, offset: usize, facts: Option<&Facts>) -> Option<(String, Span)> {
-    let tokens = pmo_lang::lexer::lex(text).tokens;
+/// The hover text (Markdown) at byte `offset` of `text` (lexed into
+/// `tokens`), and the span it is about.
+pub fn hover(
+    text: &str,
+    tokens: &[Tok],
+    offset: usize,
+    facts: Option<&Facts>,
+) -> Option<(String, Span)> {
     let token = tokens
         .iter()
         .find(|t| t.span.start <= offset && offset < t.span.end.max(t.span.start + 1))?;
@@ -111,7 +116,10 @@ mod tests {
 
     #[test]
     fn quantities_in_si_and_as_written() {
-        let at = |s: &str, needle: &str| hover(s, s.find(needle).unwrap(), None).map(|h| h.0);
+        let at = |s: &str, needle: &str| {
+            let tokens = pmo_lang::lexer::lex(s).tokens;
+            hover(s, &tokens, s.find(needle).unwrap(), None).map(|h| h.0)
+        };
         assert_eq!(
             at("let a = 300 mm;", "300").as_deref(),
             Some("`300 mm` = **0.3 m** (length)")
@@ -121,6 +129,6 @@ mod tests {
         let h = at("let a = 1 rad/s^2;", "1 rad").unwrap();
         assert!(h.starts_with("`1 rad/s^2` = **1 rad/s^2**"), "{h}");
         assert_eq!(at("let a = 3;", "3"), None);
-        assert_eq!(hover("", 0, None), None);
+        assert_eq!(hover("", &[], 0, None), None);
     }
 }

@@ -190,7 +190,10 @@ impl Server {
                     } else {
                         let id = r.id.clone();
                         match catch_unwind(AssertUnwindSafe(|| self.request(r))) {
-                            Ok(Ok(v)) => Response::new_ok(id, v),
+                            Ok(Ok(v)) => Response {
+                                id,
+                                response_result: Ok(v),
+                            },
                             Ok(Err(e)) => Response {
                                 id,
                                 response_result: Err(e),
@@ -229,14 +232,19 @@ impl Server {
                     return Ok(Value::Null);
                 };
                 let analysis = self.checker.analysis(&uri, doc.version);
-                let hover = hover::hover(&doc.text, offset, analysis.as_ref().map(|a| &a.facts))
-                    .map(|(text, span)| Hover {
-                        contents: HoverContents::Markup(MarkupContent {
-                            kind: MarkupKind::Markdown,
-                            value: text,
-                        }),
-                        range: Some(doc.range(span, enc)),
-                    });
+                let hover = hover::hover(
+                    &doc.text,
+                    doc.tokens(),
+                    offset,
+                    analysis.as_ref().map(|a| &a.facts),
+                )
+                .map(|(text, span)| Hover {
+                    contents: HoverContents::Markup(MarkupContent {
+                        kind: MarkupKind::Markdown,
+                        value: text,
+                    }),
+                    range: Some(doc.range(span, enc)),
+                });
                 to_value(hover)
             }
             Completion::METHOD => {

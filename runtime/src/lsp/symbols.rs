@@ -2,16 +2,14 @@
 //! variables) and go to definition, from lang's [`pmo_lang::outline`].
 
 use lsp_types::{DocumentSymbol, Location, SymbolKind as Kind, Uri};
-use pmo_lang::outline::{Symbol, SymbolKind, definition, outline};
+use pmo_lang::outline::{Symbol, SymbolKind, definition_in};
+use pmo_lang::token::TokKind;
 
 use super::document::{Document, Encoding};
 
 /// The outline of `doc`, nested as written.
 pub fn document_symbols(doc: &Document, enc: Encoding) -> Vec<DocumentSymbol> {
-    outline(&doc.text)
-        .iter()
-        .map(|s| symbol(s, doc, enc))
-        .collect()
+    doc.outline().iter().map(|s| symbol(s, doc, enc)).collect()
 }
 
 #[allow(deprecated)] // `deprecated` is a field every DocumentSymbol must fill.
@@ -49,5 +47,10 @@ pub fn goto_definition(
     offset: usize,
     enc: Encoding,
 ) -> Option<Location> {
-    definition(&doc.text, offset).map(|span| Location::new(uri.clone(), doc.range(span, enc)))
+    let name = doc
+        .tokens()
+        .iter()
+        .find(|t| t.kind == TokKind::Ident && t.span.start <= offset && offset <= t.span.end)?;
+    definition_in(doc.outline(), name.text(&doc.text), offset)
+        .map(|span| Location::new(uri.clone(), doc.range(span, enc)))
 }

@@ -43,7 +43,16 @@ impl Outbox {
     /// Writes `message`; a closed output (the editor went away) is ignored,
     /// the reader sees the end of input next.
     pub fn send(&self, message: Message) {
-        self.write_value(&message_value(&message));
+        // Serialised once, straight to text (a large outline is 0.4 MB of
+        // JSON: building it as a `Value` tree first cost several times more).
+        let text = serde_json::to_string(&message).unwrap_or_default();
+        match text.strip_prefix('{') {
+            Some(rest) => self.write_text(&format!("{{\"jsonrpc\":\"2.0\",{rest}")),
+            None => self.send_error(
+                lsp_server::ErrorCode::InternalError as i32,
+                "a message could not be written",
+            ),
+        }
     }
 
     /// A JSON-RPC error with a null id: the answer to a frame whose id could not be read.
@@ -56,18 +65,13 @@ impl Outbox {
     }
 
     fn write_value(&self, v: &Value) {
-        let text = v.to_string();
+        self.write_text(&v.to_string());
+    }
+
+    fn write_text(&self, text: &str) {
         let mut w = self.0.lock().unwrap_or_else(|p| p.into_inner());
         let _ = write!(w, "Content-Length: {}\r\n\r\n{text}", text.len()).and_then(|_| w.flush());
     }
-}
-
-fn message_value(m: &Message) -> Value {
-    let mut v = serde_json::to_value(m).unwrap_or(Value::Null);
-    if let Value::Object(o) = &mut v {
-        o.insert("jsonrpc".into(), "2.0".into());
-    }
-    v
 }
 
 /// Reads frames from `input` on a thread of its own until the end of input.
