@@ -50,7 +50,7 @@ enum Job {
 }
 
 type Running = Arc<Mutex<Option<(Uri, Interrupt)>>>;
-type Analyses = Arc<Mutex<HashMap<String, Analysis>>>;
+type Analyses = Arc<Mutex<HashMap<String, Arc<Analysis>>>>;
 
 /// The checking thread and what it found.
 pub struct Checker {
@@ -109,7 +109,7 @@ impl Checker {
     }
 
     /// The last finished check of `uri`, if it was of `version`.
-    pub fn analysis(&self, uri: &Uri, version: i32) -> Option<Analysis> {
+    pub fn analysis(&self, uri: &Uri, version: i32) -> Option<Arc<Analysis>> {
         lock(&self.analyses)
             .get(uri.as_str())
             .filter(|a| a.version == version)
@@ -184,7 +184,10 @@ impl Worker {
             .iter()
             .map(|d| to_lsp(d, &uri, &doc, self.enc))
             .collect();
-        lock(&self.analyses).insert(uri.as_str().to_string(), Analysis { version, facts });
+        lock(&self.analyses).insert(
+            uri.as_str().to_string(),
+            Arc::new(Analysis { version, facts }),
+        );
         self.publish(&uri, Some(version), diagnostics);
     }
 

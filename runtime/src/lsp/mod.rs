@@ -190,10 +190,10 @@ impl Server {
                     } else {
                         let id = r.id.clone();
                         match catch_unwind(AssertUnwindSafe(|| self.request(r))) {
-                            Ok(Ok(v)) => Response {
-                                id,
-                                response_result: Ok(v),
-                            },
+                            Ok(Ok(result)) => {
+                                self.out.send_result(&id, &result);
+                                continue;
+                            }
                             Ok(Err(e)) => Response {
                                 id,
                                 response_result: Err(e),
@@ -223,13 +223,14 @@ impl Server {
         1
     }
 
-    fn request(&mut self, r: Request) -> Result<Value, ResponseError> {
+    /// The result of request `r`, as JSON text.
+    fn request(&mut self, r: Request) -> Result<String, ResponseError> {
         let enc = self.enc;
         match r.method.as_str() {
             HoverRequest::METHOD => {
                 let p: HoverParams = params(r.params)?;
                 let Some((uri, doc, offset)) = self.at(&p.text_document_position_params) else {
-                    return Ok(Value::Null);
+                    return Ok("null".into());
                 };
                 let analysis = self.checker.analysis(&uri, doc.version);
                 let hover = hover::hover(
@@ -245,22 +246,22 @@ impl Server {
                     }),
                     range: Some(doc.range(span, enc)),
                 });
-                to_value(hover)
+                to_json(hover)
             }
             Completion::METHOD => {
                 let p: CompletionParams = params(r.params)?;
                 let Some((_, doc, offset)) = self.at(&p.text_document_position) else {
-                    return Ok(Value::Null);
+                    return Ok("null".into());
                 };
                 let items = completion::complete(&self.words, doc, offset, enc);
-                to_value(CompletionResponse::Array(items))
+                to_json(CompletionResponse::Array(items))
             }
             GotoDefinition::METHOD => {
                 let p: GotoDefinitionParams = params(r.params)?;
                 let Some((uri, doc, offset)) = self.at(&p.text_document_position_params) else {
-                    return Ok(Value::Null);
+                    return Ok("null".into());
                 };
-                to_value(
+                to_json(
                     symbols::goto_definition(&uri, doc, offset, enc)
                         .map(GotoDefinitionResponse::Scalar),
                 )
@@ -268,18 +269,18 @@ impl Server {
             DocumentSymbolRequest::METHOD => {
                 let p: DocumentSymbolParams = params(r.params)?;
                 let Some(doc) = self.docs.get(p.text_document.uri.as_str()) else {
-                    return Ok(Value::Null);
+                    return Ok("null".into());
                 };
-                to_value(DocumentSymbolResponse::Nested(symbols::document_symbols(
+                to_json(DocumentSymbolResponse::Nested(symbols::document_symbols(
                     doc, enc,
                 )))
             }
             SemanticTokensFullRequest::METHOD => {
                 let p: SemanticTokensParams = params(r.params)?;
                 let Some(doc) = self.docs.get(p.text_document.uri.as_str()) else {
-                    return Ok(Value::Null);
+                    return Ok("null".into());
                 };
-                to_value(SemanticTokens {
+                to_json(SemanticTokens {
                     result_id: None,
                     data: semantic::tokens(doc, enc),
                 })
@@ -344,8 +345,8 @@ fn params<P: DeserializeOwned>(v: Value) -> Result<P, ResponseError> {
     })
 }
 
-fn to_value(v: impl serde::Serialize) -> Result<Value, ResponseError> {
-    serde_json::to_value(v).map_err(|e| ResponseError {
+fn to_json(v: impl serde::Serialize) -> Result<String, ResponseError> {
+    serde_json::to_string(&v).map_err(|e| ResponseError {
         code: ErrorCode::InternalError as i32,
         message: e.to_string(),
         data: None,

@@ -55,6 +55,15 @@ impl Outbox {
         }
     }
 
+    /// A successful response to request `id` whose result is the JSON text
+    /// `result` (serialised by the handler, never built as a `Value` tree).
+    pub fn send_result(&self, id: &lsp_server::RequestId, result: &str) {
+        let id = serde_json::to_string(id).unwrap_or_else(|_| "null".into());
+        self.write_text(&format!(
+            "{{\"jsonrpc\":\"2.0\",\"id\":{id},\"result\":{result}}}"
+        ));
+    }
+
     /// A JSON-RPC error with a null id: the answer to a frame whose id could not be read.
     pub fn send_error(&self, code: i32, why: &str) {
         self.write_value(&json!({
