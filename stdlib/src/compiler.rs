@@ -9,7 +9,7 @@
 use crate::dda::{self, CycleSamples, DdaClock};
 use crate::dynamics::Puma560Dynamics;
 use crate::error::Located;
-use crate::geometry::{Path, Point};
+use crate::geometry::{self, BlendReport, Path, Point};
 use crate::joint_path::{self, JointPath};
 use crate::profile::{self, Excess, PlannedMove, Profile, ProfileError, Timing, goto, retime};
 use crate::program::{
@@ -74,6 +74,7 @@ struct Sampled {
     cruise_transients: Option<(f64, f64)>,
     energy: Option<f64>,
     speed_bounds: Vec<SpeedBound>,
+    blend: Option<BlendReport>,
 }
 
 impl MotionCompiler {
@@ -131,8 +132,20 @@ impl MotionCompiler {
         self.program
     }
 
-    /// Moves along `path` with `profile`; the path must start where the robot is.
+    /// Moves along `path` with `profile`; the path must start where the robot
+    /// is. Corners are blended within the robot's [`Robot::blend`] tolerance.
     pub fn move_path(&mut self, path: &Path, profile: Profile<'_>) -> Result<&MoveRecord, Located> {
+        self.move_path_with(path, profile, None)
+    }
+
+    /// [`MotionCompiler::move_path`] with this move's own blend tolerance
+    /// (metres; `Some(0.0)`: exact stops at corners), `None` for the robot's.
+    pub fn move_path_with(
+        &mut self,
+        path: &Path,
+        profile: Profile<'_>,
+        blend: Option<f64>,
+    ) -> Result<&MoveRecord, Located> {
         let here = self.wrist_centre();
         let distance = (path.start() - here).norm();
         if distance > START_TOLERANCE {
@@ -146,11 +159,36 @@ impl MotionCompiler {
                 0.0,
             ));
         }
-        let joints = JointPath::sample(&self.robot, path, &self.q)?;
+        let tolerance = blend.unwrap_or(self.robot.blend);
+        let blended = if tolerance == 0.0 {
+            None
+        } else {
+            Some(geometry::blend(path, tolerance).map_err(|e| Located::at(e, 0, 0.0))?)
+        };
+        let (path, origins) = match &blended {
+            Some(b) => (&b.path, Some(&b.origins)),
+            None => (path, None),
+        };
+        // Errors and cycle locations name the segment the user wrote.
+        let programmed = |segment: usize| origins.map_or(segment, |o| o[segment.min(o.len() - 1)]);
+        let relocate = |mut e: Located| {
+            if let Some(at) = e.at.as_mut() {
+                at.segment = programmed(at.segment);
+            }
+            e
+        };
+        let joints = JointPath::sample(&self.robot, path, &self.q).map_err(relocate)?;
         let kind = profile.kind();
-        let mut planned = profile::plan(&joints, &self.robot, &self.dynamics, profile)?;
-        let samples = self.sample_within_limits(&joints, &mut planned)?;
-        let locate = samples.lambda.iter().map(|&l| path.locate(l).0).collect();
+        let mut planned =
+            profile::plan(&joints, &self.robot, &self.dynamics, profile).map_err(relocate)?;
+        let samples = self
+            .sample_within_limits(&joints, &mut planned)
+            .map_err(relocate)?;
+        let locate = samples
+            .lambda
+            .iter()
+            .map(|&l| programmed(path.locate(l).0))
+            .collect();
         let cruise = planned.transients;
         self.append(Sampled {
             kind,
@@ -162,6 +200,7 @@ impl MotionCompiler {
             cruise_transients: cruise,
             energy: planned.energy,
             speed_bounds: planned.speed_bounds,
+            blend: blended.map(|b| b.report),
         })
     }
 
@@ -233,6 +272,7 @@ impl MotionCompiler {
             cruise_transients: None,
             energy: None,
             speed_bounds: Vec::new(),
+            blend: None,
         })
     }
 
@@ -269,6 +309,7 @@ impl MotionCompiler {
             cruise_peaks: None,
             energy_j: None,
             speed_bounds: Vec::new(),
+            blend: None,
             cut_short: false,
         });
         Ok(self.program.moves.last().expect("just pushed"))
@@ -358,6 +399,7 @@ impl MotionCompiler {
             cruise_peaks,
             energy_j: m.energy,
             speed_bounds: m.speed_bounds,
+            blend: m.blend,
             cut_short: false,
         });
         Ok(self.program.moves.last().expect("just pushed"))

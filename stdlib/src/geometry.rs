@@ -13,10 +13,14 @@
 //! +x.
 
 mod arc;
+mod blend;
 mod builder;
 mod path;
 mod segment;
 
+pub use blend::{
+    BlendReport, Blended, MIN_BLEND, REVERSAL_ANGLE, StopReason, StoppedCorner, blend,
+};
 pub use builder::PathBuilder;
 pub use path::{Corner, MAX_SAMPLES, Path};
 pub use segment::Segment;
@@ -77,6 +81,12 @@ pub enum ArcSpec {
 /// as a person counts the statements of a `path` block).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GeometryError {
+    /// A corner-blending tolerance that is not a positive length.
+    #[error(
+        "the blend tolerance must be a positive length, found {} m; write `blend 0.5 mm`, or `blend 0 mm` for exact stops",
+        tolerance
+    )]
+    BadTolerance { tolerance: f64 },
     /// The segment does not start where the previous one ends.
     #[error(
         "segment {}: starts {} away from where segment {} ends; a path must be continuous, so start it at the previous end point",

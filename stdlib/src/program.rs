@@ -152,6 +152,10 @@ pub struct MoveRecord {
     /// Path moves: the speed bounds along the path, thinned for plots.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub speed_bounds: Vec<SpeedBound>,
+    /// Path moves with a blend tolerance: the corners blended and stopped,
+    /// the largest deviation, and the programmed path for plots.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blend: Option<crate::geometry::BlendReport>,
     /// The move was stopped before its end (a feed hold or a fault); its
     /// cycles and pulses are what was sent.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]

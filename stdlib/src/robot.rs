@@ -66,6 +66,10 @@ pub struct Robot {
     pub resolution: f64,
     /// Joint angles θ1–θ3 the robot starts at, radians.
     pub home: [f64; 3],
+    /// Corner-blending tolerance of every move, metres: how far the wrist
+    /// centre may leave the path to pass a corner without stopping. 0: exact
+    /// stops (see [`crate::geometry::blend`]).
+    pub blend: f64,
 }
 
 /// Default sampling step: 0.5 mm keeps the chord error on a 50 mm arc below 1 µm
@@ -91,6 +95,7 @@ impl Default for Robot {
             limits: MotionLimits::default(),
             resolution: DEFAULT_RESOLUTION,
             home: DEFAULT_HOME,
+            blend: 0.0,
         }
     }
 }

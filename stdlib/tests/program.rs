@@ -2,7 +2,8 @@
 //! (DESIGN.md §3): pulses sum exactly, no cycle above the card maximum,
 //! sampled joint velocity (and acceleration where limited) within the limits
 //! plus one pulse of quantisation, joints inside their ranges, rest at both
-//! ends, and the last cycle exactly on the end of the path.
+//! ends, and the last cycle exactly on the end of the path; with corners
+//! blended or not.
 
 use pmo_stdlib::compiler::MotionCompiler;
 use pmo_stdlib::geometry::{ArcSpec, Path, PathBuilder, Turn};
@@ -333,6 +334,7 @@ proptest! {
     fn random_programs_keep_every_invariant(
         (space, path, limits) in any::<bool>().prop_flat_map(|space| (Just(space), random_path(space), random_limits(space))),
         which in 0..5usize,
+        blend in prop_oneof![Just(0.0), 1e-5..3e-3f64],
     ) {
         let (robot, card) = random_setup(space, limits);
         let mut c = MotionCompiler::new(robot.clone(), card).unwrap();
@@ -340,8 +342,11 @@ proptest! {
             return Ok(()); // start outside the joint limits: not this test's business
         }
         let mut law = ConstantSpeed(0.03);
-        match c.move_path(&path, random_profile(which, &mut law)) {
-            Ok(_) => check_invariants(c.program(), &robot),
+        match c.move_path_with(&path, random_profile(which, &mut law), Some(blend)) {
+            Ok(m) => {
+                prop_assert_eq!(m.blend.is_some(), blend > 0.0);
+                check_invariants(c.program(), &robot)
+            }
             // Only kinematic failures (limits, reach) may stop a random path.
             Err(e) => prop_assert!(matches!(e.error, pmo_stdlib::MotionError::Kinematics(_)), "{e}"),
         }

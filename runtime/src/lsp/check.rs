@@ -9,6 +9,7 @@
 //! (moves, paths) are kept with that version for hover.
 
 use std::collections::{BTreeMap, HashMap};
+use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread;
 use std::time::Duration;
@@ -144,7 +145,18 @@ impl Worker {
                 }
             }
             if let Some((_, (uri, version, text))) = pending.pop_first() {
-                self.check(uri, version, &text);
+                // A bug in a check costs that check, not the thread: later edits are checked.
+                let checked = catch_unwind(AssertUnwindSafe(|| self.check(&uri, version, &text)));
+                if checked.is_err() {
+                    *lock(&self.running) = None;
+                    let doc = Document::new(text, version);
+                    let d = Diagnostic::new(
+                        &pmo_lang::codes::INTERNAL,
+                        pmo_lang::Span::new(0, 0),
+                        &["the check failed inside pmo"],
+                    );
+                    self.publish(&uri, Some(version), vec![to_lsp(&d, &uri, &doc, self.enc)]);
+                }
             }
         }
     }
@@ -162,7 +174,7 @@ impl Worker {
         }
     }
 
-    fn check(&self, uri: Uri, version: i32, text: &str) {
+    fn check(&self, uri: &Uri, version: i32, text: &str) {
         let interrupt = Interrupt::default();
         *lock(&self.running) = Some((uri.clone(), interrupt.clone()));
         let options = CompileOptions {
@@ -182,13 +194,13 @@ impl Worker {
         let doc = Document::new(text.to_string(), version);
         let diagnostics = diagnostics
             .iter()
-            .map(|d| to_lsp(d, &uri, &doc, self.enc))
+            .map(|d| to_lsp(d, uri, &doc, self.enc))
             .collect();
         lock(&self.analyses).insert(
             uri.as_str().to_string(),
             Arc::new(Analysis { version, facts }),
         );
-        self.publish(&uri, Some(version), diagnostics);
+        self.publish(uri, Some(version), diagnostics);
     }
 
     fn publish(&self, uri: &Uri, version: Option<i32>, diagnostics: Vec<lsp_types::Diagnostic>) {

@@ -111,6 +111,68 @@ impl Segment {
         }
     }
 
+    /// The piece from arc length `s0` to `s1` (0 ≤ s0 < s1 ≤ length), as
+    /// exact as the segment: an arc keeps its centre and radius.
+    pub fn part(&self, s0: f64, s1: f64) -> Segment {
+        match self {
+            Segment::Line { .. } => Segment::Line {
+                start: self.point_at(s0),
+                end: self.point_at(s1),
+            },
+            Segment::Arc {
+                center,
+                radius,
+                u,
+                v,
+                sweep,
+            } => {
+                let sign = sweep.signum();
+                let (sin, cos) = (s0 / radius * sign).sin_cos();
+                Segment::Arc {
+                    center: *center,
+                    radius: *radius,
+                    u: u * cos + v * sin,
+                    v: v * cos - u * sin,
+                    sweep: (s1 - s0) / radius * sign,
+                }
+            }
+        }
+    }
+
+    /// The distance from `p` to the nearest point of the segment.
+    pub fn distance_to(&self, p: &Point) -> f64 {
+        match self {
+            Segment::Line { start, end } => {
+                let d = end - start;
+                let t = ((p - start).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
+                if t.is_nan() {
+                    return (p - start).norm();
+                }
+                (start + d * t - p).norm()
+            }
+            Segment::Arc {
+                center,
+                radius,
+                u,
+                v,
+                sweep,
+            } => {
+                let w = p - center;
+                let normal = u.cross(v);
+                let h = w.dot(&normal);
+                let flat = w - normal * h;
+                let phi = flat.dot(v).atan2(flat.dot(u));
+                let turned = (phi * sweep.signum()).rem_euclid(std::f64::consts::TAU);
+                let ends = (p - self.start()).norm().min((p - self.end()).norm());
+                if turned <= sweep.abs() {
+                    ((flat.norm() - radius).powi(2) + h * h).sqrt().min(ends)
+                } else {
+                    ends
+                }
+            }
+        }
+    }
+
     /// 1/radius for an arc, 0 for a line.
     pub fn curvature(&self) -> f64 {
         match self {
