@@ -1,7 +1,8 @@
 //! Prints, as JSON, the joint paths and our time-optimal durations that
 //! `scripts/toppra_compare.py` checks against toppra: a line, an arc, the
 //! fig3 path of DESIGN.md §2, a path of arcs in all three forms with a full
-//! circle, and a 3-D path, at 0.5 rad/s and 1 rad/s² on every joint.
+//! circle, a 3-D path, and a welding seam with its corners blended, at
+//! 0.5 rad/s and 1 rad/s² on every joint.
 //!
 //! For each path it gives the joint samples at the step asked for (toppra's
 //! grid), the grid planner's duration on that same grid (`duration`), and the
@@ -82,12 +83,28 @@ fn paths() -> Vec<(&'static str, Path, bool)> {
         b.line_to(mm(quarter + 150.0 * normal)).unwrap();
         b.build().unwrap()
     };
+    // A welding seam of 20 straight pieces with 30° corners, blended within
+    // 1 mm: the blended geometry is tangent-continuous, so toppra's spline
+    // through its samples is the same path.
+    let seam = {
+        let mut p = planar_mm(300.0, 300.0);
+        let mut b = PathBuilder::new(p);
+        for i in 0..20 {
+            let heading = if i % 2 == 0 { -15f64 } else { 15.0 }.to_radians();
+            p += Point::new(0.0, 0.02 * heading.cos(), 0.02 * heading.sin());
+            b.line_to(p).unwrap();
+        }
+        pmo_stdlib::geometry::blend(&b.build().unwrap(), 1e-3)
+            .unwrap()
+            .path
+    };
     vec![
         ("line", line, false),
         ("arc", arc, false),
         ("fig3", fig3_path().unwrap(), false),
         ("arcs", arcs, false),
         ("space", space, true),
+        ("seam blended at 1 mm", seam, false),
     ]
 }
 
@@ -140,7 +157,19 @@ fn main() {
             })
             .fold(f64::INFINITY, f64::min);
         let joints = if space { 0..3 } else { 1..3 };
+        // The blended seam's joint path has 38 jumps of q'' (where its blend
+        // arcs meet its lines): one C² spline through all the samples
+        // overshoots at each, so toppra gets a spline per segment, joined
+        // at the segments' boundary samples (`breaks`).
+        let breaks: Vec<usize> = if name.contains("blended") {
+            (1..jp.lambda.len())
+                .filter(|&i| jp.segment[i] != jp.segment[i - 1])
+                .collect()
+        } else {
+            Vec::new()
+        };
         out.push(serde_json::json!({
+            "breaks": breaks,
             "name": name,
             "lambda": jp.lambda,
             "q": jp.q.iter().map(|q| q[joints.clone()].to_vec()).collect::<Vec<_>>(),
