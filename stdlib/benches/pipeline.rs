@@ -35,6 +35,25 @@ fn zigzag() -> Path {
     b.build().expect("a valid zigzag")
 }
 
+/// 500 rows of 10 strokes of 10 mm turning ±30° about the row's direction
+/// (60° corners), the rows 1 mm apart and run back and forth: 50 m, 10⁵
+/// points at 0.5 mm, with corners a blend passes without stopping.
+fn sawtooth() -> Path {
+    let (mut y, mut z) = (350.0, -100.0);
+    let mut b = PathBuilder::new(planar_mm(y, z));
+    for row in 0..500 {
+        let dir = if row % 2 == 0 { 1.0 } else { -1.0 };
+        for i in 0..10 {
+            let tilt = if i % 2 == 0 { 30f64 } else { -30.0 }.to_radians();
+            (y, z) = (y + dir * 10.0 * tilt.cos(), z + 10.0 * tilt.sin());
+            b.line_to(planar_mm(y, z)).expect("a valid stroke");
+        }
+        z += 1.0;
+        b.line_to(planar_mm(y, z)).expect("a valid step to the next row");
+    }
+    b.build().expect("a valid sawtooth")
+}
+
 fn joints(robot: &Robot, path: &Path) -> JointPath {
     let start = joint_path::solve(robot, &path.start(), &robot.home).unwrap();
     JointPath::sample(robot, path, &start).unwrap()
@@ -84,13 +103,19 @@ fn profiles(c: &mut Criterion) {
 fn pipeline(c: &mut Criterion) {
     let mut g = c.benchmark_group("whole pipeline per path point");
     g.sample_size(10);
+    // The same paths with corners blended within 0.5 mm (issue 12: at most
+    // 20 % more per point than the exact stops of the same run).
     let cases = [
-        ("fig3 at 0.5 mm", fig3_path().unwrap(), 0.5e-3),
-        ("zigzag 1e5 points", zigzag(), 0.5e-3),
+        ("fig3 at 0.5 mm", fig3_path().unwrap(), 0.0),
+        ("zigzag 1e5 points", zigzag(), 0.0),
+        ("zigzag 1e5 points, blend 0.5 mm", zigzag(), 0.5e-3),
+        ("sawtooth 1e5 points", sawtooth(), 0.0),
+        ("sawtooth 1e5 points, blend 0.5 mm", sawtooth(), 0.5e-3),
     ];
-    for (name, path, step) in cases {
+    for (name, path, blend) in cases {
         let robot = Robot {
-            resolution: step,
+            resolution: 0.5e-3,
+            blend,
             ..limited()
         };
         let points = joints(&robot, &path).lambda.len() as u64;

@@ -19,7 +19,7 @@ mod path;
 mod segment;
 
 pub use blend::{
-    BlendReport, Blended, MIN_BLEND, REVERSAL_ANGLE, StopReason, StoppedCorner, blend,
+    BlendReport, Blended, MIN_BLEND, MIN_RADIUS, REVERSAL_ANGLE, StopReason, StoppedCorner, blend,
 };
 pub use builder::PathBuilder;
 pub use path::{Corner, MAX_SAMPLES, Path};

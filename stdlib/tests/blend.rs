@@ -77,13 +77,18 @@ proptest! {
             let c = corners.iter().find(|c| (c.lambda - s.lambda).abs() < 1e-12).unwrap();
             match s.reason {
                 StopReason::Reversal => prop_assert!(c.angle > pmo_stdlib::geometry::REVERSAL_ANGLE),
-                // No room: a short side, or a turn so near a reversal that
-                // the cut points (a side's half apart along it) nearly meet.
+                // No room (a short side), or a fillet tighter than MIN_RADIUS
+                // tolerances (a turn of more than about 170°).
                 StopReason::TooSharp => {
                     let k = c.segment;
                     let shorter = path.segments()[k - 1].length().min(path.segments()[k].length());
-                    let room = shorter * (0.5 * c.angle).cos();
-                    prop_assert!(room < 4.0 * pmo_stdlib::geometry::MIN_BLEND, "{s:?} {shorter}");
+                    let d = (0.5 * shorter).min(tolerance / (0.25 * c.angle).tan());
+                    let radius = d / (0.5 * c.angle).tan();
+                    prop_assert!(
+                        d < 2.0 * pmo_stdlib::geometry::MIN_BLEND
+                            || radius < 1.01 * pmo_stdlib::geometry::MIN_RADIUS * tolerance,
+                        "{s:?} {shorter}"
+                    );
                 }
             }
         }

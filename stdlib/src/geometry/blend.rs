@@ -12,12 +12,16 @@
 //! where an arc meets a line, which the joints' accelerations feel and the
 //! planner accounts for as at any arc.
 //!
-//! d starts at what the tolerance allows for two lines, at most half of the
-//! shorter neighbour (so blends on a short segment meet at most at its
-//! middle), and shrinks until the biarc's largest distance from A and B,
-//! measured at samples along it, is within the tolerance. A reversal, or a
-//! corner whose blend would have to be shorter than [`MIN_BLEND`], still
-//! stops, and is reported.
+//! d starts where a fillet between two lines would pass the corner point at
+//! the tolerance, at most half of the shorter neighbour (so blends on a
+//! short segment meet at most at its middle), and shrinks until the biarc's
+//! largest distance from A and B, measured at samples along it, is within
+//! the tolerance. Measuring from the corner point, not only from the path,
+//! keeps a near-reversal from being cut short along its two legs (which
+//! stay within the tolerance of each other far from the corner). A reversal,
+//! a corner whose blend would be shorter than [`MIN_BLEND`], or one whose
+//! arcs would be tighter than [`MIN_RADIUS`] tolerances still stops, and is
+//! reported.
 
 use std::f64::consts::PI;
 
@@ -33,6 +37,10 @@ pub const REVERSAL_ANGLE: f64 = PI - 1e-3;
 /// The shortest cut d a blend may have (10 µm): below it the arcs would be
 /// shorter than the geometry's smallest segment.
 pub const MIN_BLEND: f64 = 10.0 * TOLERANCE;
+
+/// The tightest blend arc, in tolerances (a tenth of one): between lines,
+/// corners that turn by more than about 170° stop rather than blend.
+pub const MIN_RADIUS: f64 = 0.1;
 
 /// Samples per arc of a blend at which its distance from the programmed
 /// path is measured. The distance is largest at the arcs' meeting point,
@@ -109,8 +117,9 @@ pub fn blend(path: &Path, tolerance: f64) -> Result<Blended, GeometryError> {
             continue;
         }
         let half = 0.5 * lens[k - 1].min(lens[k]);
-        let x = 0.5 * corner.angle;
-        let for_lines = within(tolerance) * (1.0 - 1e-9) / ((0.5 * x).tan() * x.cos());
+        // Between lines, the cut at which the fillet passes the corner point
+        // at the tolerance (and the lines within it).
+        let for_lines = within(tolerance) * (1.0 - 1e-9) / (0.25 * corner.angle).tan();
         match fit(a, b, half.min(for_lines), tolerance) {
             Some(d) => {
                 cut[k - 1].1 = d;
@@ -182,6 +191,11 @@ fn fit(a: &Segment, b: &Segment, start: f64, tolerance: f64) -> Option<f64> {
     let mut d = start;
     while d >= MIN_BLEND {
         if let Some(arcs) = biarc(a, b, a.length() - d, d) {
+            if arcs.iter().any(|s| s.curvature() * MIN_RADIUS * tolerance > 1.0) {
+                // Tighter than any motion passes at speed: a stop, and
+                // a sampling of the arc at nanometres, saved.
+                return None;
+            }
             let dev = deviation(&arcs, a, b);
             if dev <= within {
                 return Some(d);
@@ -350,7 +364,8 @@ mod tests {
         let b = blend(&p, 1e-3).unwrap();
         assert_eq!((b.report.blended, b.report.stopped.len()), (1, 0));
         assert!(b.path.corners().is_empty());
-        // Two arcs of one circle: the fillet, r (1 − cos 45°) = 1 mm from the lines.
+        // Two arcs of one circle: the fillet passing the corner point at 1 mm,
+        // r (√2 − 1) = 1 mm, and the lines at r (1 − cos 45°) = 0.707 mm.
         let radii: Vec<f64> = b
             .path
             .segments()
@@ -362,17 +377,15 @@ mod tests {
             .collect();
         assert_eq!(radii.len(), 2);
         assert!((radii[0] - radii[1]).abs() < 1e-9);
-        let expected = 1e-3 / (1.0 - std::f64::consts::FRAC_1_SQRT_2);
+        let expected = 1e-3 / (std::f64::consts::SQRT_2 - 1.0);
         assert!(
             (radii[0] / expected - 1.0).abs() < 1e-5,
             "{radii:?} vs {expected}"
         );
-        assert!(
-            b.report.max_deviation <= 1e-3 && b.report.max_deviation > 0.998e-3,
-            "{}",
-            b.report.max_deviation
-        );
-        assert!(measured_deviation(&b, &p) <= 1e-3 + 1e-9);
+        let to_lines = expected * (1.0 - std::f64::consts::FRAC_1_SQRT_2);
+        let reported = b.report.max_deviation;
+        assert!((reported / to_lines - 1.0).abs() < 1e-5, "{reported}");
+        assert!(measured_deviation(&b, &p) <= to_lines + 1e-9);
         assert_eq!(b.origins, [0, 0, 1, 1]);
         assert_eq!(b.path.start(), p.start());
         assert_eq!(b.path.end(), p.end());
