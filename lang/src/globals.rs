@@ -12,7 +12,9 @@
 
 use crate::codes;
 use crate::diagnostic::Diagnostic;
-use crate::parser::{ArcShape, Ast, Code, Item, MotionKind, Piece, ProfileArg, SettingValue};
+use crate::parser::{
+    ArcShape, Ast, Code, Item, MotionKind, Piece, Profile, ProfileArg, SettingValue,
+};
 use crate::span::Span;
 use crate::token::TokKind;
 use std::collections::{HashMap, HashSet};
@@ -120,10 +122,8 @@ fn visit_items(items: &[Item], scope: Option<&FnScope>, src: &str, acc: &mut Acc
                 }
                 MotionKind::Line { to, profile, .. } => {
                     visit_code(to, scope, src, acc);
-                    if let Some(p) = profile
-                        && let ProfileArg::Expr(c) = &p.arg
-                    {
-                        visit_code(c, scope, src, acc);
+                    if let Some(p) = profile {
+                        visit_profile(p, scope, src, acc);
                     }
                 }
                 MotionKind::Arc { to, shape } => {
@@ -136,13 +136,21 @@ fn visit_items(items: &[Item], scope: Option<&FnScope>, src: &str, acc: &mut Acc
                 }
                 MotionKind::Move { target, profile } => {
                     visit_code(target, scope, src, acc);
-                    if let ProfileArg::Expr(c) = &profile.arg {
-                        visit_code(c, scope, src, acc);
-                    }
+                    visit_profile(profile, scope, src, acc);
                 }
                 MotionKind::Home => {}
             },
         }
+    }
+}
+
+/// A profile's argument and its `blend` tolerance.
+fn visit_profile(p: &Profile, scope: Option<&FnScope>, src: &str, acc: &mut Acc) {
+    if let ProfileArg::Expr(c) = &p.arg {
+        visit_code(c, scope, src, acc);
+    }
+    if let Some(b) = &p.blend {
+        visit_code(&b.value, scope, src, acc);
     }
 }
 

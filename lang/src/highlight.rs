@@ -39,6 +39,7 @@ pub const MOTION_WORDS: &[&str] = &[
     "constant_energy",
     "speed",
     "clamp",
+    "blend",
 ];
 
 /// Classes for every token of `source`, in order; spans never overlap.
@@ -85,7 +86,9 @@ pub fn highlight(source: &str) -> Vec<(Span, TokenClass)> {
                 let member =
                     member.is_some_and(|p| matches!(p.kind, TokKind::Dot | TokKind::QuestionDot));
                 if motion_start {
-                    in_motion = true;
+                    // inside a `robot`/`card` block the words are settings
+                    // (`blend 0.5 mm;` is the robot's default tolerance)
+                    in_motion = !matches!(text, "robot" | "card");
                     TokenClass::MotionKeyword
                 } else if in_motion && MOTION_WORDS.contains(&text) {
                     TokenClass::MotionKeyword
@@ -130,6 +133,14 @@ mod tests {
         assert!(c.contains(&("let", TokenClass::Keyword)));
         assert!(c.contains(&("line", TokenClass::Identifier)));
         assert_eq!(c.last().unwrap(), &("// hi", TokenClass::Comment));
+    }
+
+    #[test]
+    fn blend_is_a_motion_word_in_a_move_and_a_setting_in_the_robot_block() {
+        let c = classes("move p time_optimal blend 1 mm;");
+        assert!(c.contains(&("blend", TokenClass::MotionKeyword)), "{c:?}");
+        let c = classes("robot puma560 { blend 1 mm; } let blend = 2;");
+        assert!(!c.contains(&("blend", TokenClass::MotionKeyword)), "{c:?}");
     }
 
     #[test]

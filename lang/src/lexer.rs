@@ -28,6 +28,7 @@ pub const MOTION_WORDS_AFTER_NUMBER: &[&str] = &[
     "center",
     "via",
     "clamp",
+    "blend",
     "max",
     "to",
     "cruise",

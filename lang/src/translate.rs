@@ -414,7 +414,10 @@ impl Emitter<'_, '_> {
         self.skip(first.span.start.max(span.start));
     }
 
-    /// `, "PROFILE", ARG, CLAMP)`
+    /// `, "PROFILE", ARG, CLAMP, BLEND)`. `clamp` and `blend T` may come in
+    /// either order; CLAMP is generated text, so it goes before BLEND's
+    /// expression whatever the order, and the source is still copied once,
+    /// front to back.
     fn profile(&mut self, p: &Profile, stmt: Span) {
         self.put(&format!(", {}, ", rhai_string(&p.name.text)), p.name.span);
         self.skip(p.name.span.end);
@@ -427,10 +430,21 @@ impl Emitter<'_, '_> {
             }
         }
         let clamp = if p.clamp.is_some() { "true" } else { "false" };
-        self.put(&format!(", {clamp})"), p.clamp.unwrap_or(stmt));
+        self.put(&format!(", {clamp}, "), p.clamp.unwrap_or(stmt));
+        match &p.blend {
+            Some(b) => {
+                self.skip(b.value.span.start);
+                self.code(&b.value);
+            }
+            None => self.put("()", stmt),
+        }
         if let Some(c) = p.clamp {
             self.skip(c.end);
         }
+        if let Some(b) = &p.blend {
+            self.skip(b.value.span.end);
+        }
+        self.put(")", stmt);
     }
 
     fn settings(&mut self, b: &SettingsBlock, id: usize, span: Span) {

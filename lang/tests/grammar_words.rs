@@ -363,6 +363,7 @@ const MOTION_SCOPES: &[&str] = &[
     "keyword.other.motion.pmo",
     "keyword.other.arc.pmo",
     "keyword.other.clamp.pmo",
+    "keyword.other.blend.pmo",
     "support.constant.profile.pmo",
     "constant.language.direction.pmo",
 ];
@@ -1205,12 +1206,18 @@ fn the_vim_syntax_has_every_word() {
         &of(&["pmoBlock", "pmoStatement"]),
     );
     check(
-        "words of motion statements (pmoProfile, pmoMotionWord, pmoDirection, pmoClamp)",
+        "words of motion statements (pmoProfile, pmoMotionWord, pmoDirection, pmoClamp, pmoBlend)",
         &mut MOTION_WORDS
             .iter()
             .chain(MOTION_WORDS_AFTER_NUMBER)
             .copied(),
-        &of(&["pmoProfile", "pmoMotionWord", "pmoDirection", "pmoClamp"]),
+        &of(&[
+            "pmoProfile",
+            "pmoMotionWord",
+            "pmoDirection",
+            "pmoClamp",
+            "pmoBlend",
+        ]),
     );
     for b in BLOCKS {
         let block = format!("pmoSetting{}", capitalised(b.keyword));

@@ -53,7 +53,8 @@ syn match   pmoProfile "\%(\<constant_energy\s\+\)\@<=max\>" contained
 syn keyword pmoMotionWord to by radius center via contained
 syn keyword pmoDirection cw ccw contained
 syn keyword pmoClamp clamp contained
-syn cluster pmoMotionWords contains=pmoProfile,pmoMotionWord,pmoDirection,pmoClamp
+syn keyword pmoBlend blend contained
+syn cluster pmoMotionWords contains=pmoProfile,pmoMotionWord,pmoDirection,pmoClamp,pmoBlend
 syn match   pmoClosure "|\s*\h\w*\%(\s*,\s*\h\w*\)*\s*|"
 syn region  pmoBraces matchgroup=pmoBrace start="{" end="}" transparent contained contains=@pmoExpr,pmoMotion,pmoStatement,pmoBlock,pmoBlockName
 
@@ -63,7 +64,7 @@ syn region  pmoJointBody matchgroup=pmoBrace start="\%(\<joint\s*\d\+\s*\)\@<={"
 syn region  pmoDhBody matchgroup=pmoBrace start="\%(\<dh\s*\d\+\s*\)\@<={" end="}" transparent contained contains=@pmoExpr,pmoSettingDh
 syn region  pmoCardBody matchgroup=pmoBrace start="\%(\<card\s\+\h\w*\s*\)\@<={" end="}" transparent contains=@pmoExpr,pmoSettingCard,pmoGroupCard,pmoAxisBody
 syn region  pmoAxisBody matchgroup=pmoBrace start="\%(\<axis\s*\d\+\s*\)\@<={" end="}" transparent contained contains=@pmoExpr,pmoSettingAxis
-syn keyword pmoSettingRobot plane elbow arm resolution home contained
+syn keyword pmoSettingRobot plane elbow arm resolution blend home contained
 syn keyword pmoGroupRobot joint dh contained
 syn keyword pmoSettingJoint vmax amax min max contained
 syn keyword pmoSettingDh a d alpha contained
@@ -98,6 +99,7 @@ hi def link pmoProfile Function
 hi def link pmoMotionWord Keyword
 hi def link pmoDirection Constant
 hi def link pmoClamp Keyword
+hi def link pmoBlend Keyword
 hi def link pmoClosure Special
 hi def link pmoBrace Delimiter
 hi def link pmoSettingRobot Identifier

@@ -142,8 +142,20 @@ pub struct Profile {
     pub name: Name,
     pub arg: ProfileArg,
     pub clamp: Option<Span>,
-    /// From the profile word to the end of its argument (or `clamp`).
+    /// `blend T`: the corner-blending tolerance of this move.
+    pub blend: Option<Blend>,
+    /// From the profile word to the end of its argument (or `clamp`, or
+    /// `blend T`).
     pub span: Span,
+}
+
+/// `blend T` after a move's profile (before or after `clamp`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Blend {
+    /// The word `blend`.
+    pub word: Span,
+    /// The tolerance, a length expression.
+    pub value: Code,
 }
 
 #[derive(Debug, Clone, PartialEq)]

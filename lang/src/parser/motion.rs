@@ -3,7 +3,8 @@
 //! (`card.dda = E;`, see [`super::settings_assign`]).
 
 use super::{
-    ArcShape, Code, Ctx, Motion, MotionKind, Name, Parser, PathDecl, Piece, Profile, ProfileArg,
+    ArcShape, Blend, Code, Ctx, Motion, MotionKind, Name, Parser, PathDecl, Piece, Profile,
+    ProfileArg,
 };
 use crate::codes;
 use crate::diagnostic::Diagnostic;
@@ -520,6 +521,23 @@ impl<'s> Parser<'s> {
                     );
                     return Err(());
                 }
+                if word == "blend" {
+                    // `move weld blend 1 mm;`: the tolerance without a profile
+                    let end = self.tokens[..self.pos]
+                        .iter()
+                        .rev()
+                        .find(|x| x.span.end <= t.span.start)
+                        .map_or(kw.span.end, |x| x.span.end);
+                    self.error(
+                        Diagnostic::new(
+                            &codes::MISSING_PROFILE,
+                            Span::new(kw.span.start, end),
+                            &[what],
+                        )
+                        .with_label(Span::at(end), "expected a profile here, before `blend`"),
+                    );
+                    return Err(());
+                }
                 let help = suggest::help_for(&word, PROFILES, "the profiles are");
                 self.error(
                     Diagnostic::new(&codes::UNKNOWN_PROFILE, t.span, &[&word, &help])
@@ -543,7 +561,20 @@ impl<'s> Parser<'s> {
         Err(())
     }
 
-    /// A profile word and its argument, then an optional `clamp`.
+    /// Is the current token the word `blend` ending the expression before
+    /// it (the previous token ends an operand, so `blend` cannot continue
+    /// it: `speed 40 mm/s blend 1 mm`, `speed |s| f(s) blend 1 mm`)?
+    fn at_blend(&self) -> bool {
+        self.at_word("blend")
+            && self.pos > 0
+            && self
+                .tokens
+                .get(self.pos - 1)
+                .is_some_and(|t| t.kind.ends_operand() || t.kind == TokKind::RBrace)
+    }
+
+    /// A profile word and its argument, then `clamp` and `blend T`, each
+    /// at most once and in either order.
     fn profile(&mut self, ctx: Ctx, kw: Tok) -> Result<Profile, ()> {
         let _ = kw;
         let word = self.bump();
@@ -551,6 +582,10 @@ impl<'s> Parser<'s> {
             text: self.text(word).to_string(),
             span: word.span,
         };
+        // the argument runs to `;`, a depth-0 `clamp`, or a `blend` after an
+        // operand (`speed blend` alone reads a variable named `blend`)
+        let start = self.pos;
+        let arg_ends = move |p: &Parser| p.at_word("clamp") || (p.pos > start && p.at_blend());
         let arg = match name.text.as_str() {
             "constant_energy" if self.at_word("max") => ProfileArg::Max(self.bump().span),
             "constant_energy" => ProfileArg::Expr(self.required(
@@ -558,23 +593,46 @@ impl<'s> Parser<'s> {
                 word,
                 "an energy",
                 "for example `constant_energy 2 J` or `constant_energy max`",
-                &|p| p.at_word("clamp"),
+                &arg_ends,
             )?),
             "speed" => ProfileArg::Expr(self.required(
                 ctx,
                 word,
                 "a path speed",
                 "for example `speed 40 mm/s` or `speed |s| 40 mm/s + s / 1 s`",
-                &|p| p.at_word("clamp"),
+                &arg_ends,
             )?),
             _ => ProfileArg::None,
         };
-        let clamp = self.at_word("clamp").then(|| self.bump().span);
+        let mut clamp = None;
+        let mut blend = None;
+        loop {
+            if clamp.is_none() && self.at_word("clamp") {
+                clamp = Some(self.bump().span);
+            } else if blend.is_none() && self.at_word("blend") {
+                let word = self.bump();
+                let value = self.required(
+                    ctx,
+                    word,
+                    "a tolerance",
+                    "for example `blend 0.5 mm` (`blend 0 mm`: exact stops at the corners)",
+                    &|p| p.at_word("clamp"),
+                )?;
+                self.expect_dimension(&value, Dim::LENGTH);
+                blend = Some(Blend {
+                    word: word.span,
+                    value,
+                });
+            } else {
+                break;
+            }
+        }
         let span = Span::new(word.span.start, self.prev_end());
         Ok(Profile {
             name,
             arg,
             clamp,
+            blend,
             span,
         })
     }

@@ -74,6 +74,8 @@ pub const ROBOT: BlockSpec = BlockSpec {
             example: "arm left;",
         },
         expr("resolution", "resolution 0.5 mm;"),
+        // The default corner-blending tolerance of every move (0: exact stops).
+        expr("blend", "blend 0.5 mm;"),
         expr("home", "home (150 mm, 350 mm);"),
     ],
     groups: &[

@@ -21,4 +21,4 @@ let __path = __path_new(17, "weld");                        // wrist-centre coor
 let weld = __path.__finish(17);
 
 __goto(23, weld.start);                   // joint-space move to the start, synchronised trapezoid
-__move(24, weld, "cruise", (), false);                  // the paper's method: dominant joint at its limit, trapezoid transients
+__move(24, weld, "cruise", (), false, ());                  // the paper's method: dominant joint at its limit, trapezoid transients

@@ -18,4 +18,4 @@ let __path = __path_new(20, "circle");
     __path.__arc_center(22, __pt(__q(400.0, "mm"), __q(300.0, "mm")), __pt(__q(450.0, "mm"), __q(300.0, "mm")), "ccw");
     __path.__arc_via(23, __pt(__q(500.0, "mm"), __q(300.0, "mm")), __pt(__q(450.0, "mm"), __q(350.0, "mm")));
 let circle = __path.__finish(20);
-__move(24, circle, "speed", __q(20.0, "mm/s"), true);
+__move(24, circle, "speed", __q(20.0, "mm/s"), true, ());

@@ -9,4 +9,4 @@ fn zigzag(n, w) {                           // paths computed by script
     let z = __path.__finish(0);
     z
 }
-__move(4, zigzag(10, __q(200.0, "mm")), "time_optimal", (), false);
+__move(4, zigzag(10, __q(200.0, "mm")), "time_optimal", (), false, ());

@@ -187,6 +187,8 @@ impl ScriptError {
                     &[&mm(*radius), &mm(*half_chord)],
                 ),
                 GeometryError::EmptyPath => ScriptError::new(&codes::EMPTY_PATH, &["?"]),
+                // the runtime checks a tolerance before planning (E0309, E0706)
+                GeometryError::BadTolerance { .. } => whole(&codes::SETTING_OUT_OF_RANGE),
                 GeometryError::Gap { .. } => whole(&codes::SCRIPT_ERROR),
                 GeometryError::ZeroLength { .. }
                 | GeometryError::BadStep { .. }

@@ -16,9 +16,10 @@ use rhai::{Dynamic, EvalAltResult, FnPtr, ImmutableString, Module, NativeCallCon
 
 use pmo_lang::codes;
 
-use super::error::{Res, ScriptError, type_mismatch};
+use super::error::{Res, ScriptError, number, type_mismatch};
 use super::path::{ScriptPath, ScriptPoint, short_type};
 use super::quantity::{as_quantity, expect};
+use super::settings::MAX_BLEND;
 use super::state::{MotionState, StateHandle};
 
 /// The motion profiles a `move` accepts, for messages and completion.
@@ -76,6 +77,27 @@ fn motion_error(e: &Located, id: i64, path: Option<&ScriptPath>) -> ScriptError 
     err
 }
 
+/// The tolerance of a move's `blend T` (`()` when the move has none: the
+/// robot's `blend` applies), in metres, checked before anything is planned.
+fn move_blend(blend: &Dynamic) -> Result<Option<f64>, ScriptError> {
+    if blend.is_unit() {
+        return Ok(None);
+    }
+    let t = expect(blend, Dim::LENGTH, "the blending tolerance")?;
+    if !(0.0..=MAX_BLEND).contains(&t) {
+        return Err(ScriptError::new(
+            &codes::BAD_PROFILE_ARGUMENT,
+            &[
+                "blend",
+                "a tolerance from 0 mm to 100 mm",
+                &format!("{} mm", number(t * 1e3)),
+                "for example `blend 0.5 mm`; `blend 0 mm` stops exactly at the corners",
+            ],
+        ));
+    }
+    Ok(Some(t))
+}
+
 fn do_move(
     ctx: &NativeCallContext,
     id: i64,
@@ -83,6 +105,7 @@ fn do_move(
     profile: &str,
     arg: &Dynamic,
     clamp: bool,
+    blend: &Dynamic,
 ) -> Result<(), Box<EvalAltResult>> {
     let p = path.clone().try_cast::<ScriptPath>().ok_or_else(|| {
         type_mismatch(
@@ -92,12 +115,17 @@ fn do_move(
         )
         .at(id)
     })?;
+    let blend = move_blend(blend).map_err(|e| e.at(id))?;
     let mut failure = None;
     let result = StateHandle::motion(ctx, id, |s| {
         let c = s.compiler()?;
         let r = match profile {
-            "cruise" => c.move_path(&p.path, Profile::Cruise).map(|_| ()),
-            "time_optimal" => c.move_path(&p.path, Profile::TimeOptimal).map(|_| ()),
+            "cruise" => c
+                .move_path_with(&p.path, Profile::Cruise, blend)
+                .map(|_| ()),
+            "time_optimal" => c
+                .move_path_with(&p.path, Profile::TimeOptimal, blend)
+                .map(|_| ()),
             "constant_energy" => {
                 let energy = if arg
                     .clone()
@@ -108,7 +136,7 @@ fn do_move(
                 } else {
                     EnergyLevel::Joules(expect(arg, Dim::ENERGY, "the energy of constant_energy")?)
                 };
-                c.move_path(&p.path, Profile::ConstantEnergy { energy, clamp })
+                c.move_path_with(&p.path, Profile::ConstantEnergy { energy, clamp }, blend)
                     .map(|_| ())
             }
             "speed" => {
@@ -119,12 +147,13 @@ fn do_move(
                         failure: None,
                     };
                     let r = c
-                        .move_path(
+                        .move_path_with(
                             &p.path,
                             Profile::Speed {
                                 law: &mut law,
                                 clamp,
                             },
+                            blend,
                         )
                         .map(|_| ());
                     failure = law.failure;
@@ -132,12 +161,13 @@ fn do_move(
                 } else {
                     let v = expect(arg, Dim::VELOCITY, "the path speed")?;
                     let mut law = ConstantSpeed(v);
-                    c.move_path(
+                    c.move_path_with(
                         &p.path,
                         Profile::Speed {
                             law: &mut law,
                             clamp,
                         },
+                        blend,
                     )
                     .map(|_| ())
                 }
@@ -231,9 +261,10 @@ pub fn register(m: &mut Module) {
                        path: Dynamic,
                        profile: ImmutableString,
                        arg: Dynamic,
-                       clamp: bool|
+                       clamp: bool,
+                       blend: Dynamic|
      -> Res<()> {
-        do_move(&ctx, id, &path, &profile, &arg, clamp)
+        do_move(&ctx, id, &path, &profile, &arg, clamp, &blend)
     });
     reg!(m, "__goto", |ctx: NativeCallContext,
                        id: i64,

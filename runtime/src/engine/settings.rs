@@ -21,7 +21,10 @@ use super::quantity::{as_quantity, expect};
 use super::sim_settings;
 use super::state::{MotionState, StateHandle};
 
-pub const ROBOT_SETTINGS: &[&str] = &["plane_x", "elbow", "arm", "resolution", "home"];
+pub const ROBOT_SETTINGS: &[&str] = &["plane_x", "elbow", "arm", "resolution", "blend", "home"];
+
+/// The largest corner-blending tolerance, m (as the resolution's range).
+pub(crate) const MAX_BLEND: f64 = 0.1;
 pub const JOINT_SETTINGS: &[&str] = &["vmax", "amax", "min", "max"];
 pub const CARD_SETTINGS: &[&str] = &["dda", "base", "max_pulses"];
 pub const DH_SETTINGS: &[&str] = &["a", "d", "alpha"];
@@ -118,6 +121,17 @@ fn robot_set(s: &mut MotionState, name: &str, v: &Dynamic) -> Result<(), ScriptE
                 )));
             }
             s.robot.resolution = r;
+        }
+        "blend" => {
+            let t = expect(v, Dim::LENGTH, "the blending tolerance")?;
+            if !(0.0..=MAX_BLEND).contains(&t) {
+                return Err(range(format!(
+                    "the blending tolerance must be between 0 mm and 100 mm, found {} mm",
+                    number(t * 1e3)
+                ))
+                .help("for example `blend 0.5 mm`; `blend 0 mm` stops exactly at the corners"));
+            }
+            s.robot.blend = t;
         }
         "home" => {
             let p = v.clone().try_cast::<ScriptPoint>().ok_or_else(|| {
