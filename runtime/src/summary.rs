@@ -5,6 +5,7 @@
 //! path with many dominance switches gets a count and the first few); the
 //! JSON is for tools and keeps everything.
 
+use pmo_stdlib::geometry::{BlendReport, StopReason, StoppedCorner};
 use pmo_stdlib::program::{AXES, CruisePeaks, MoveRecord, PulseProgram};
 use pmo_stdlib::robot::MotionLimits;
 use serde::Serialize;
@@ -12,6 +13,8 @@ use std::fmt::Write as _;
 
 /// How many dominance switches the text lists before "… and N more".
 pub(crate) const SWITCHES_LISTED: usize = 3;
+/// How many corners that still stop the text lists before "… and N more".
+pub(crate) const STOPS_LISTED: usize = 3;
 
 /// The figures people look at, and the JSON summary of `pmo compile`.
 #[derive(Debug, Clone, Serialize)]
@@ -81,6 +84,36 @@ pub struct MoveSummary {
     /// `constant_energy`: the kinetic energy held, J.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub energy_j: Option<f64>,
+    /// A path move that blends its corners (tolerance > 0): how many it
+    /// passed and where it still stops.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub blend: Option<BlendSummary>,
+}
+
+/// The corners of one blended move: the program's [`BlendReport`] without
+/// the sampled programmed path (which is in the program, for plots).
+#[derive(Debug, Clone, Serialize)]
+pub struct BlendSummary {
+    /// The tolerance the move was blended with, m.
+    pub tolerance: f64,
+    /// Corners passed without stopping.
+    pub blended: usize,
+    /// Corners that still stop (a reversal, or too sharp to blend within
+    /// the tolerance and the neighbouring segments), in path order.
+    pub stopped: Vec<StoppedCorner>,
+    /// The largest distance of the blended path from the programmed one, m.
+    pub max_deviation: f64,
+}
+
+impl BlendSummary {
+    fn of(b: &BlendReport) -> Self {
+        BlendSummary {
+            tolerance: b.tolerance,
+            blended: b.blended,
+            stopped: b.stopped.clone(),
+            max_deviation: b.max_deviation,
+        }
+    }
 }
 
 impl MoveSummary {
@@ -99,6 +132,7 @@ impl MoveSummary {
             peak_joint_acceleration: m.peak_joint_acceleration,
             cruise_peaks: m.cruise_peaks,
             energy_j: m.energy_j,
+            blend: m.blend.as_ref().map(BlendSummary::of),
         }
     }
 
@@ -194,6 +228,9 @@ impl Summary {
             if let Some(line) = switches_line(&m.dominance_switches) {
                 let _ = writeln!(s, "         {line}");
             }
+            if let Some(b) = &m.blend {
+                let _ = writeln!(s, "         {}", corners_line(b));
+            }
         }
         s
     }
@@ -252,6 +289,48 @@ fn switches_line(switches: &[(f64, u8, u8)]) -> Option<String> {
     Some(line)
 }
 
+/// A blended move's corners on one line: how many were blended and
+/// stopped, the first [`STOPS_LISTED`] stops with their reasons and how
+/// many more, the largest deviation and the tolerance.
+fn corners_line(b: &BlendSummary) -> String {
+    let tolerance = format!("tolerance {} mm", short_mm(b.tolerance));
+    if b.blended == 0 && b.stopped.is_empty() {
+        return format!("corners      none on this path ({tolerance})");
+    }
+    let listed: Vec<String> = b
+        .stopped
+        .iter()
+        .take(STOPS_LISTED)
+        .enumerate()
+        .map(|(i, c)| {
+            let why = match c.reason {
+                StopReason::Reversal => "reversal",
+                StopReason::TooSharp => "too sharp",
+            };
+            let at = if i == 0 { "at λ = " } else { "at " };
+            format!("{why} {at}{:.1} mm", c.lambda * 1e3)
+        })
+        .collect();
+    let more = b.stopped.len().saturating_sub(STOPS_LISTED);
+    let stops = match b.stopped.len() {
+        0 => "none stopped".to_string(),
+        n if more > 0 => format!("{n} stopped ({}, … and {more} more)", listed.join(", ")),
+        n => format!("{n} stopped ({})", listed.join(", ")),
+    };
+    format!(
+        "corners      {} blended, {stops}, max deviation {:.3} mm ({tolerance})",
+        b.blended,
+        b.max_deviation * 1e3
+    )
+}
+
+/// A length in mm without trailing zeros: 0.5, 1, 0.125.
+fn short_mm(m: f64) -> String {
+    let s = format!("{:.4}", m * 1e3);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
+}
+
 /// `v` to `digits` significant digits: 0.1089, 2.000, 12.35 (energies
 /// here and in the plots' legends).
 pub(crate) fn significant(v: f64, digits: i32) -> String {
@@ -280,6 +359,7 @@ mod tests {
             peak_joint_acceleration: [0.0, 2.22, 4.435],
             cruise_peaks: None,
             energy_j: None,
+            blend: None,
         }
     }
 
@@ -387,6 +467,91 @@ mod tests {
         let peaks = &json["moves"][0]["cruise_peaks"];
         assert_eq!(peaks["transient_acceleration"][2], 1.0);
         assert_eq!(peaks["cruising_acceleration"][2], 0.58);
+    }
+
+    fn stop(lambda: f64, reason: StopReason) -> StoppedCorner {
+        StoppedCorner {
+            lambda,
+            angle: 3.0,
+            reason,
+        }
+    }
+
+    #[test]
+    fn a_blended_move_gives_its_corners_and_deviation() {
+        let mut m = cruise_move(0);
+        m.profile = "time_optimal";
+        m.blend = Some(BlendSummary {
+            tolerance: 0.0005,
+            blended: 12,
+            stopped: vec![stop(0.25, StopReason::Reversal)],
+            max_deviation: 0.000_498,
+        });
+        let s = summary(vec![m], None);
+        let text = s.to_text();
+        assert!(
+            text.contains(
+                "\n         corners      12 blended, 1 stopped (reversal at λ = 250.0 mm), \
+                 max deviation 0.498 mm (tolerance 0.5 mm)\n"
+            ),
+            "{text}"
+        );
+        let json = serde_json::to_value(&s).unwrap();
+        let b = &json["moves"][0]["blend"];
+        assert_eq!(b["blended"], 12);
+        assert_eq!(b["tolerance"], 0.0005);
+        assert_eq!(b["stopped"][0]["reason"], "reversal");
+        assert_eq!(b["stopped"][0]["lambda"], 0.25);
+        assert!(b.get("programmed").is_none(), "{b}");
+        // A move without blending has no key and no line.
+        let plain = summary(vec![cruise_move(0)], None);
+        assert!(!plain.to_text().contains("corners"));
+        let json = serde_json::to_value(plain).unwrap();
+        assert!(json["moves"][0].get("blend").is_none());
+    }
+
+    #[test]
+    fn many_stops_are_counted_and_cut_short_in_the_text() {
+        let mut m = cruise_move(0);
+        m.blend = Some(BlendSummary {
+            tolerance: 0.001,
+            blended: 3,
+            stopped: (0..5)
+                .map(|i| stop(0.1 * (i + 1) as f64, StopReason::TooSharp))
+                .collect(),
+            max_deviation: 0.000_9,
+        });
+        let text = summary(vec![m.clone()], None).to_text();
+        let line = text.lines().find(|l| l.contains("corners")).unwrap();
+        assert_eq!(
+            line.trim(),
+            "corners      3 blended, 5 stopped (too sharp at λ = 100.0 mm, too sharp at 200.0 mm, \
+             too sharp at 300.0 mm, … and 2 more), max deviation 0.900 mm (tolerance 1 mm)"
+        );
+        m.blend = Some(BlendSummary {
+            tolerance: 0.0001,
+            blended: 499,
+            stopped: Vec::new(),
+            max_deviation: 0.000_1,
+        });
+        let text = summary(vec![m.clone()], None).to_text();
+        assert!(
+            text.contains(
+                "corners      499 blended, none stopped, max deviation 0.100 mm (tolerance 0.1 mm)"
+            ),
+            "{text}"
+        );
+        m.blend = Some(BlendSummary {
+            tolerance: 0.0005,
+            blended: 0,
+            stopped: Vec::new(),
+            max_deviation: 0.0,
+        });
+        let text = summary(vec![m], None).to_text();
+        assert!(
+            text.contains("corners      none on this path (tolerance 0.5 mm)"),
+            "{text}"
+        );
     }
 
     #[test]

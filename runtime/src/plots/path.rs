@@ -7,6 +7,7 @@ use super::style::{self, Context, Fonts};
 use super::thin;
 use super::{DrawError, DrawResult};
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 pub fn size(data: &Series) -> (u32, u32) {
@@ -82,7 +83,17 @@ where
         .actual_wc
         .as_ref()
         .map(|a| a.iter().map(project).collect());
-    let all = || planned.iter().chain(executed.iter().flatten());
+    let programmed: Vec<Vec<(f64, f64)>> = data
+        .programmed
+        .iter()
+        .map(|m| m.iter().map(project).collect())
+        .collect();
+    let all = || {
+        planned
+            .iter()
+            .chain(executed.iter().flatten())
+            .chain(programmed.iter().flatten())
+    };
     let h = style::bounds(all().map(|p| p.0));
     let v = style::bounds(all().map(|p| p.1));
 
@@ -112,6 +123,27 @@ where
         underlay
             .label("planned joint move (goto)")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style::GREY));
+    }
+    // The corners as programmed, under the blended path: where the plan
+    // cuts a corner, its tip shows beside it.
+    for (n, corners) in programmed.iter().enumerate() {
+        let thinned = thin::for_view(&chart, corners);
+        let drawn = chart.draw_series(DashedLineSeries::new(
+            thinned.points().iter().copied(),
+            style::PROGRAMMED_DASH.0,
+            style::PROGRAMMED_DASH.1,
+            style::PROGRAMMED.stroke_width(1),
+        ))?;
+        if n == 0 {
+            drawn.label("programmed").legend(|(x, y)| {
+                DashedPathElement::new(
+                    vec![(x, y), (x + 24, y)],
+                    style::PROGRAMMED_DASH.0,
+                    style::PROGRAMMED_DASH.1,
+                    style::PROGRAMMED.stroke_width(1),
+                )
+            });
+        }
     }
     for (n, segment) in path_moves.iter().enumerate() {
         let thinned = thin::for_view(&chart, segment);

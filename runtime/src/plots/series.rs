@@ -88,6 +88,9 @@ pub struct Series {
     pub following_error: Option<Vec<(f64, [i32; AXES])>>,
     pub moves: Vec<MoveSpan>,
     pub speed: Vec<SpeedCurve>,
+    /// The programmed path of every move that blends its corners, mm
+    /// (x, y, z): the corners as written, under the blended plan.
+    pub programmed: Vec<Vec<[f64; 3]>>,
 }
 
 /// Angles that differ by less than this (rad) count as not moving.
@@ -187,6 +190,13 @@ impl Series {
             .collect();
 
         let speed = speed_curves(program);
+        let programmed = program
+            .moves
+            .iter()
+            .filter_map(|m| m.blend.as_ref())
+            .filter(|b| !b.programmed.is_empty())
+            .map(|b| b.programmed.iter().map(|p| p.map(|c| c * 1e3)).collect())
+            .collect();
 
         Series {
             period_s,
@@ -207,6 +217,7 @@ impl Series {
             following_error,
             moves,
             speed,
+            programmed,
         }
     }
 

@@ -26,6 +26,10 @@ pub const GREY: RGBColor = RGBColor(0x70, 0x70, 0x70);
 pub const PLANNED: RGBColor = BLUE;
 /// The executed curve's colour.
 pub const EXECUTED: RGBColor = VERMILLION;
+/// The programmed path under a blended one: thin, dashed, near black.
+pub const PROGRAMMED: RGBColor = RGBColor(0x20, 0x20, 0x20);
+/// Dash and gap of the programmed path, pixels.
+pub const PROGRAMMED_DASH: (u32, u32) = (4, 3);
 
 /// One colour per card axis 1..3.
 pub const AXIS_COLOURS: [RGBColor; 3] = [GREEN, BLUE, ORANGE];
