@@ -52,6 +52,13 @@ const PINS: &[Pin] = &[
         &[("goto", 86), ("time_optimal", 281), ("cruise", 282)],
     ),
     (
+        "seam",
+        323,
+        4.794733,
+        &[10627, -6090],
+        &[("goto", 101), ("time_optimal", 222)],
+    ),
+    (
         "space",
         1001,
         14.859219,
@@ -122,6 +129,42 @@ fn examples_compile_to_the_pinned_figures() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// examples/seam.pmo: 20 straight pieces with 30° corners, `time_optimal
+/// blend 1 mm`. Blended, the seam takes a third of the time it takes with an
+/// exact stop at every corner (`blend 0 mm`), and keeps within the tolerance.
+#[test]
+fn the_seam_passes_its_corners_within_the_tolerance() {
+    let source = std::fs::read_to_string(pmo_tests::root().join("examples/seam.pmo")).unwrap();
+    let exact = source.replace("blend 1 mm;", "blend 0 mm;");
+    assert_ne!(exact, source);
+    let seam = |src: &str| {
+        let p = compile(src, &CompileOptions::default()).unwrap().program;
+        p.moves[1].clone()
+    };
+    let (blended, stopped) = (seam(&source), seam(&exact));
+    let report = blended.blend.as_ref().expect("a blended move");
+    assert_eq!(report.blended, 19);
+    assert!(report.stopped.is_empty(), "{:?}", report.stopped);
+    assert!(
+        report.max_deviation <= 1e-3 + 1e-6,
+        "{}",
+        report.max_deviation
+    );
+    assert!(stopped.blend.is_none());
+    // the pinned figures: 222 cycles (3.295 s) blended, 669 (9.931 s) with stops
+    assert_eq!((blended.cycles, stopped.cycles), (222, 669));
+    assert!(
+        (blended.duration_s - 3.295451).abs() < 1e-5,
+        "{}",
+        blended.duration_s
+    );
+    assert!(
+        (stopped.duration_s - 9.930887).abs() < 1e-5,
+        "{}",
+        stopped.duration_s
+    );
 }
 
 #[test]
