@@ -142,8 +142,9 @@ pub struct Profile {
     pub name: Name,
     pub arg: ProfileArg,
     pub clamp: Option<Span>,
-    /// `blend T`: the corner-blending tolerance of this move.
-    pub blend: Option<Blend>,
+    /// `blend T`: the corner-blending tolerance of this move (boxed: most
+    /// moves have none, and a statement stays small).
+    pub blend: Option<Box<Blend>>,
     /// From the profile word to the end of its argument (or `clamp`, or
     /// `blend T`).
     pub span: Span,

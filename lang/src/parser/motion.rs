@@ -619,10 +619,10 @@ impl<'s> Parser<'s> {
                     &|p| p.at_word("clamp"),
                 )?;
                 self.expect_dimension(&value, Dim::LENGTH);
-                blend = Some(Blend {
+                blend = Some(Box::new(Blend {
                     word: word.span,
                     value,
-                });
+                }));
             } else {
                 break;
             }
