@@ -29,7 +29,7 @@ let weld = { let __path = __path_new(17, "weld");
     __path.__arc_radius(22, __pt(__q(723.205, "mm"), __q(-23.205, "mm")), __q(50, "mm"), "cw");
     __path.__finish(17) };
 __goto(23, weld.start);
-__move(24, weld, "cruise", (), false);
+__move(24, weld, "cruise", (), false, ());
 "#;
 
 fn run(script: &str) -> Result<StateHandle, ScriptError> {
@@ -87,12 +87,12 @@ fn quantity_arithmetic_checks_dimensions() {
 
 #[test]
 fn speed_closure_is_called_and_checked() {
-    let base = FIG3_RHAI.replace(r#"__move(24, weld, "cruise", (), false);"#, "");
+    let base = FIG3_RHAI.replace(r#"__move(24, weld, "cruise", (), false, ());"#, "");
     let ok = format!(
-        "{base}\n__move(30, weld, \"speed\", |s| __q(20, \"mm/s\") + __q(10, \"mm/s\") * sin(s / __q(80, \"mm\")), false);"
+        "{base}\n__move(30, weld, \"speed\", |s| __q(20, \"mm/s\") + __q(10, \"mm/s\") * sin(s / __q(80, \"mm\")), false, ());"
     );
     run(&ok).unwrap();
-    let bad = format!("{base}\n__move(30, weld, \"speed\", |s| s, false);");
+    let bad = format!("{base}\n__move(30, weld, \"speed\", |s| s, false, ());");
     let e = run(&bad).unwrap_err();
     assert_eq!(e.code.code, "E0306", "{}", e.message());
     assert_eq!(e.span_id, Some(30));

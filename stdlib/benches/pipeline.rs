@@ -49,7 +49,8 @@ fn sawtooth() -> Path {
             b.line_to(planar_mm(y, z)).expect("a valid stroke");
         }
         z += 1.0;
-        b.line_to(planar_mm(y, z)).expect("a valid step to the next row");
+        b.line_to(planar_mm(y, z))
+            .expect("a valid step to the next row");
     }
     b.build().expect("a valid sawtooth")
 }

@@ -266,16 +266,6 @@ pub fn register(m: &mut Module) {
      -> Res<()> {
         do_move(&ctx, id, &path, &profile, &arg, clamp, &blend)
     });
-    // Generated code from before blending (no tolerance): the robot's applies.
-    reg!(m, "__move", |ctx: NativeCallContext,
-                       id: i64,
-                       path: Dynamic,
-                       profile: ImmutableString,
-                       arg: Dynamic,
-                       clamp: bool|
-     -> Res<()> {
-        do_move(&ctx, id, &path, &profile, &arg, clamp, &Dynamic::UNIT)
-    });
     reg!(m, "__goto", |ctx: NativeCallContext,
                        id: i64,
                        target: Dynamic|

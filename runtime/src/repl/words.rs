@@ -17,7 +17,7 @@ use crate::engine::{PROFILES, PmoEngine};
 
 /// Words of the motion statements besides the statement words.
 const MOTION_WORDS: &[&str] = &[
-    "to", "radius", "center", "via", "cw", "ccw", "clamp", "max", "start", "end",
+    "to", "radius", "center", "via", "cw", "ccw", "clamp", "blend", "max", "start", "end",
 ];
 
 /// The fixed words, sorted and without repeats.

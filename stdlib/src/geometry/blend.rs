@@ -191,7 +191,10 @@ fn fit(a: &Segment, b: &Segment, start: f64, tolerance: f64) -> Option<f64> {
     let mut d = start;
     while d >= MIN_BLEND {
         if let Some(arcs) = biarc(a, b, a.length() - d, d) {
-            if arcs.iter().any(|s| s.curvature() * MIN_RADIUS * tolerance > 1.0) {
+            if arcs
+                .iter()
+                .any(|s| s.curvature() * MIN_RADIUS * tolerance > 1.0)
+            {
                 // Tighter than any motion passes at speed: a stop, and
                 // a sampling of the arc at nanometres, saved.
                 return None;
