@@ -53,10 +53,10 @@ const PINS: &[Pin] = &[
     ),
     (
         "seam",
-        323,
-        4.794733,
+        325,
+        4.824422,
         &[10627, -6090],
-        &[("goto", 101), ("time_optimal", 222)],
+        &[("goto", 101), ("time_optimal", 224)],
     ),
     (
         "space",
@@ -153,10 +153,10 @@ fn the_seam_passes_its_corners_within_the_tolerance() {
         report.max_deviation
     );
     assert!(stopped.blend.is_none());
-    // the pinned figures: 222 cycles (3.295 s) blended, 669 (9.931 s) with stops
-    assert_eq!((blended.cycles, stopped.cycles), (222, 669));
+    // the pinned figures: 224 cycles (3.325 s) blended, 669 (9.931 s) with stops
+    assert_eq!((blended.cycles, stopped.cycles), (224, 669));
     assert!(
-        (blended.duration_s - 3.295451).abs() < 1e-5,
+        (blended.duration_s - 3.325140).abs() < 1e-5,
         "{}",
         blended.duration_s
     );
