@@ -126,9 +126,6 @@ impl Budget {
     }
 
     fn exceeded(&self, n: u64) -> Option<ScriptError> {
-        if self.0.interrupt.is_raised() {
-            return Some(ScriptError::new(&codes::INTERRUPTED, &[]));
-        }
         let l = &self.0.limits;
         if l.max_operations > 0 && n > l.max_operations {
             return Some(
@@ -148,8 +145,14 @@ impl Budget {
                 ));
             }
         }
-        if n.is_multiple_of(CLOCK_EVERY)
-            && let Some(t) = l.timeout
+        if !n.is_multiple_of(CLOCK_EVERY) {
+            return None;
+        }
+        // The interrupt and the clock, every CLOCK_EVERY operations (a microsecond).
+        if self.0.interrupt.is_raised() {
+            return Some(ScriptError::new(&codes::INTERRUPTED, &[]));
+        }
+        if let Some(t) = l.timeout
             && lock(&self.0.started).elapsed() > t
         {
             return Some(ScriptError::new(&codes::TIME_LIMIT, &[&seconds(t)]));
