@@ -140,7 +140,13 @@ fn run(args: &[&str], case: &Case, dir: &Path) -> Result<Run, String> {
             .arg(&pmo);
         c
     };
+    // The script's own time limit is the case's wall clock: a case that
+    // expects the operation limit (E0902) must not lose a race with the
+    // default 10 s (E0909) on a slow machine's debug build; a hang is still
+    // killed at the wall clock.
     let mut child = cmd
+        .arg("--timeout")
+        .arg(case.timeout.as_secs_f64().to_string())
         .args(args)
         .current_dir(dir)
         .stdout(Stdio::piped())
