@@ -19,12 +19,14 @@ Then the bar of issue 7: pmo at its default resolution (0.5 mm), the move
 the compiler really makes (retimed where its DDA samples needed it), within
 0.05 % of toppra on a fine grid (0.025 mm, 10^4–4·10^4 points), on every
 path: a line, an arc, fig3, arcs by radius, centre and via point with a full
-circle, a 3-D path, and a welding seam of 20 pieces with its corners
-blended within 1 mm (issue 12). The blended seam goes to toppra as one
+circle, a 3-D path; and issue 12's 0.2 % on a welding seam of 20 pieces
+with its corners blended within 1 mm. The blended seam goes to toppra as one
 cubic spline per segment, joined at the segments' boundaries: its joint path
 has 38 jumps of q'' where the blend arcs meet the lines, and one C² spline
 through all the samples overshoots at each (4 % slower than the path, 2.6 %
-still at 0.025 mm).
+still at 0.025 mm). Its acceleration constraint takes, at the end of each
+interval, the derivatives of the piece the interval lies on (toppra's own
+would use the next piece's there, a constraint the path does not have).
 
 Usage: python3 stdlib/scripts/toppra_compare.py [STEP_M ...]
 """
@@ -61,15 +63,17 @@ ta.setup_logging("WARNING")
 class PiecewiseSpline(ta.interpolator.AbstractGeometricPath):
     # One cubic spline per path segment, the pieces meeting at the segments'
     # boundary samples: q'' may jump there, as it does where an arc meets a line.
+    # At a boundary sample the path is evaluated on the piece that starts there.
     def __init__(self, ss, qs, breaks):
         self.ss = ss
-        bounds = [0] + list(breaks) + [len(ss) - 1]
-        self.starts = np.array([ss[a] for a in bounds[:-1]])
-        self.pieces = [CubicSpline(ss[a:b + 1], qs[a:b + 1], axis=0) for a, b in zip(bounds[:-1], bounds[1:])]
+        self.bounds = [0] + list(breaks) + [len(ss) - 1]
+        self.starts = np.array([ss[a] for a in self.bounds[:-1]])
+        self.pieces = [CubicSpline(ss[a:b + 1], qs[a:b + 1], axis=0) for a, b in zip(self.bounds[:-1], self.bounds[1:])]
+    def piece(self, s):
+        return np.clip(np.searchsorted(self.starts, s, side="right") - 1, 0, len(self.pieces) - 1)
     def __call__(self, s, order=0):
         s = np.atleast_1d(s)
-        which = np.clip(np.searchsorted(self.starts, s, side="right") - 1, 0, len(self.pieces) - 1)
-        return np.array([self.pieces[w](x, order) for w, x in zip(which, s)])
+        return np.array([self.pieces[w](x, order) for w, x in zip(self.piece(s), s)])
     @property
     def dof(self):
         return self.pieces[0].c.shape[2]
@@ -77,17 +81,35 @@ class PiecewiseSpline(ta.interpolator.AbstractGeometricPath):
     def path_interval(self):
         return np.array([self.ss[0], self.ss[-1]])
 
+class OneSidedAcceleration(constraint.JointAccelerationConstraint):
+    # toppra's interpolation discretisation bounds the acceleration at the end
+    # of interval i with the derivatives at node i+1; at a boundary sample
+    # those are the next piece's, so the interval before it would be held to
+    # the next segment's q'' with its own u, a constraint the path does not
+    # have (0.5 % slower on the blended seam). Here each interval's end takes
+    # the derivatives of the piece it lies on, as the path's own.
+    def compute_constraint_params(self, path, gridpoints, *args, **kwargs):
+        a, b, c, F, g, ub, xb = super().compute_constraint_params(path, gridpoints, *args, **kwargs)
+        dof = path.dof
+        for k in path.bounds[1:-1]:
+            own = path.pieces[path.piece(gridpoints[k - 1])]
+            s, h = gridpoints[k], gridpoints[k] - gridpoints[k - 1]
+            a[k - 1, dof:] = own(s, 1) + 2 * h * own(s, 2)
+            b[k - 1, dof:] = own(s, 2)
+        return a, b, c, F, g, ub, xb
+
 cases = json.load(sys.stdin)
 out = []
 for c in cases:
     ss = np.array(c["lambda"]); qs = np.array(c["q"])
+    v = np.array(c["vmax"]); a = np.array(c["amax"])
     if c.get("breaks"):
         path = PiecewiseSpline(ss, qs, c["breaks"])
+        acceleration = OneSidedAcceleration(np.stack([-a, a], axis=1))
     else:
         path = ta.SplineInterpolator(ss, qs)
-    v = np.array(c["vmax"]); a = np.array(c["amax"])
-    cons = [constraint.JointVelocityConstraint(np.stack([-v, v], axis=1)),
-            constraint.JointAccelerationConstraint(np.stack([-a, a], axis=1))]
+        acceleration = constraint.JointAccelerationConstraint(np.stack([-a, a], axis=1))
+    cons = [constraint.JointVelocityConstraint(np.stack([-v, v], axis=1)), acceleration]
     inst = algo.TOPPRA(cons, path, gridpoints=ss, parametrizer="ParametrizeConstAccel")
     best = float("inf")
     for _ in range(c.get("repeats", 3)):
@@ -127,9 +149,13 @@ def reference_check(py):
     for c, (t, _) in zip(fine, theirs):
         mine = ours[c["name"]]["compiled_duration"]
         ratio = mine / t
-        ok = ratio <= 1.0005
+        # Issue 7's bar for smooth paths; issue 12's for the blended seam,
+        # whose 38 jumps of q'' each cost the grid O(h) (0.12 % at 0.5 mm,
+        # 0.006 % at 0.025 mm, where toppra's grid is).
+        bar = 1.002 if c.get("breaks") else 1.0005
+        ok = ratio <= bar
         failed |= not ok
-        print(f"{c['name']:6} {len(c['lambda']):10d} {mine:10.6f} {t:10.6f} {ratio:11.6f}{'' if ok else '  FAIL (> 1.0005)'}")
+        print(f"{c['name']:6} {len(c['lambda']):10d} {mine:10.6f} {t:10.6f} {ratio:11.6f}{'' if ok else f'  FAIL (> {bar})'}")
     return failed
 
 
@@ -146,20 +172,11 @@ def main():
             ratio = c["duration"] / t
             fine = float(step) <= 0.0005 + 1e-12
             ok = not fine or (abs(ratio - 1.0) <= 2e-3 and ratio <= 1.0 + 1e-6)
-            # The blended seam is reported, not judged: pmo is 0.4-0.5 % faster
-            # than toppra on it (docs/decisions.md, issue 12), short of the 0.2 % bar.
-            informational = bool(c.get("breaks"))
-            if informational and not ok:
-                ok = True
-                note = "  (blended: reported; issue 12's 0.2 % bar not met)"
-            else:
-                note = ""
-
             failed |= not ok
             ours = c["seconds_per_point"]
             print(f"{c['name']:6} {float(step) * 1e3:8.2f} {len(c['lambda']):7d} {c['duration']:10.6f} {t:10.6f} {ratio:11.6f}"
                   f" {ours * 1e6:10.3f} {their_cost * 1e6:13.2f} {their_cost / ours:8.0f}x"
-                  f"{'' if ok else '  FAIL'}{note}{'' if fine else '  (coarse: not checked)'}")
+                  f"{'' if ok else '  FAIL'}{'' if fine else '  (coarse: not checked)'}")
     failed |= reference_check(py)
     sys.exit(1 if failed else 0)
 

@@ -110,32 +110,68 @@ impl JointPath {
         [0, 1, 2].map(|j| 2.0 * (sb[j] - sa[j]) / h)
     }
 
-    /// (θ', θ'') at sample `i` seen from the interval before it alone,
-    /// curved as that interval and the one before it (when they lie on the
-    /// same smooth stretch); `None` at the start.
+    /// Whether sample `m` is inside one smooth stretch: an inner sample that
+    /// is neither a corner nor where two segments meet, so that the
+    /// curvature there belongs to one side.
+    fn is_smooth(&self, m: usize) -> bool {
+        m >= 1 && m < self.intervals() && !self.is_corner(m) && !self.is_boundary(m)
+    }
+
+    /// (θ', θ'') at sample `i` seen from the interval before it alone; `None`
+    /// at the start. See [`Self::carried`].
     pub fn incoming(&self, i: usize) -> Option<([f64; 3], [f64; 3])> {
         let k = i.checked_sub(1)?;
-        let smooth = k >= 1 && !self.is_corner(k) && !self.is_boundary(k);
-        let c = if smooth {
-            self.curvature(k - 1)
-        } else {
-            [0.0; 3]
-        };
-        let (s, h) = (self.slope(k), self.interval_length(k));
-        Some(([0, 1, 2].map(|j| s[j] + 0.5 * h * c[j]), c))
+        let near = (k >= 1 && self.is_smooth(k)).then(|| self.curvature(k - 1));
+        let far = (k >= 2 && self.is_smooth(k - 1)).then(|| self.curvature(k - 2));
+        let between = k.checked_sub(1).map_or(1.0, |m| self.interval_length(m));
+        Some(self.carried(k, near, far, between, 1.0))
     }
 
     /// (θ', θ'') at sample `i` seen from the interval after it alone; `None`
-    /// at the end.
+    /// at the end. See [`Self::carried`].
     pub fn outgoing(&self, i: usize) -> Option<([f64; 3], [f64; 3])> {
         let n = self.intervals();
         if i >= n {
             return None;
         }
-        let smooth = i + 1 < n && !self.is_corner(i + 1) && !self.is_boundary(i + 1);
-        let c = if smooth { self.curvature(i) } else { [0.0; 3] };
-        let (s, h) = (self.slope(i), self.interval_length(i));
-        Some(([0, 1, 2].map(|j| s[j] - 0.5 * h * c[j]), c))
+        let near = self.is_smooth(i + 1).then(|| self.curvature(i));
+        let far = self.is_smooth(i + 2).then(|| self.curvature(i + 1));
+        let between = if i + 1 < n {
+            self.interval_length(i + 1)
+        } else {
+            1.0
+        };
+        Some(self.carried(i, near, far, between, -1.0))
+    }
+
+    /// Interval `k`'s slope carried to its end (`sign` +1) or its start
+    /// (−1), with θ'' extrapolated from the side's inner samples: `near`
+    /// (the curvature at the sample next to that end, if smooth) and `far`
+    /// (at the one after it, `between` metres further in). With θ'' from
+    /// `near` alone, θ' is second-order accurate but θ'' is off by hθ''',
+    /// which on a 28 mm blend arc sampled at 0.14 mm let the acceleration
+    /// where it meets a line exceed its limit by 1.3 % between samples
+    /// (found against toppra's spline, issue 12). With θ''' from `near` and
+    /// `far`, θ' is third-order and θ'' second-order accurate.
+    fn carried(
+        &self,
+        k: usize,
+        near: Option<[f64; 3]>,
+        far: Option<[f64; 3]>,
+        between: f64,
+        sign: f64,
+    ) -> ([f64; 3], [f64; 3]) {
+        let c = near.unwrap_or([0.0; 3]);
+        // dθ''/dλ towards the end, per metre.
+        let growth = match (near, far) {
+            (Some(a), Some(b)) => [0, 1, 2].map(|j| (a[j] - b[j]) / between),
+            _ => [0.0; 3],
+        };
+        let (s, h) = (self.slope(k), self.interval_length(k));
+        (
+            [0, 1, 2].map(|j| s[j] + sign * (0.5 * h * c[j] + h * h * growth[j] / 3.0)),
+            [0, 1, 2].map(|j| c[j] + h * growth[j]),
+        )
     }
 
     /// θ at fraction `f` ∈ [0, 1] of interval `k`: the cubic Hermite curve

@@ -287,3 +287,39 @@ fn goto_is_synchronised_with_the_dominant_joint_at_its_limit() {
         0.0
     );
 }
+
+/// A finer grid never makes time_optimal slower by more than its grid
+/// error, and never stops inside a path without corners: at 0.025 mm a
+/// sample of fig3 falls where θ1' crosses zero, which once made the planner
+/// stop there (5.28 s, against 5.0006 s at 0.5 mm).
+#[test]
+fn time_optimal_on_a_fine_grid_does_not_stop_where_a_joint_turns() {
+    let robot = |resolution| Robot {
+        limits: MotionLimits {
+            vmax: [0.5; 3],
+            amax: [Some(1.0); 3],
+        },
+        resolution,
+        ..paper_robot()
+    };
+    let coarse = plan(
+        &fig3_joints(&robot(0.5e-3)),
+        &robot(0.5e-3),
+        Profile::TimeOptimal,
+    )
+    .unwrap()
+    .timing
+    .duration();
+    let fine_robot = robot(0.025e-3);
+    let fine = plan(&fig3_joints(&fine_robot), &fine_robot, Profile::TimeOptimal).unwrap();
+    let inner = &fine.timing.intervals[1..];
+    assert!(
+        inner.iter().all(|i| i.v_start > 0.0),
+        "a stop inside fig3 at 0.025 mm"
+    );
+    let fine = fine.timing.duration();
+    assert!(
+        fine <= coarse && fine > coarse * 0.999,
+        "{fine} s against {coarse} s"
+    );
+}

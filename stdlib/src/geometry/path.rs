@@ -88,11 +88,18 @@ pub(super) fn check_segment(segment: usize, seg: &Segment) -> Result<(), Geometr
 /// grid error grows with — follows the path's.
 const MAX_SAMPLE_ANGLE: f64 = 0.005;
 
+/// The finest arc sampling, as a fraction of the resolution: the angle rule
+/// alone samples a corner blend's 3 mm arc every 16 µm, 200 samples for a
+/// few milliseconds of motion, and made compiling a blended 10⁵-point
+/// sawtooth 7.4× as costly as with exact stops (2.0× at a quarter step).
+/// Arcs of 25 mm radius and more at the default 0.5 mm are not affected.
+const MIN_ARC_STEP: f64 = 0.25;
+
 /// Number of equal intervals for a segment at resolution `step`, as f64 so
 /// that absurd counts are caught before any conversion.
 fn segment_intervals(seg: &Segment, step: f64) -> f64 {
     let step = match seg {
-        Segment::Arc { radius, .. } => step.min(radius * MAX_SAMPLE_ANGLE),
+        Segment::Arc { radius, .. } => step.min(radius * MAX_SAMPLE_ANGLE).max(step * MIN_ARC_STEP),
         Segment::Line { .. } => step,
     };
     intervals(seg.length(), step)

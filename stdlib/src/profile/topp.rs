@@ -123,30 +123,39 @@ fn largest_feasible_x(planes: &[HalfPlane], cap: f64) -> f64 {
     }
     let mut x = x.max(0.0);
     for _ in 0..64 {
-        // The active lower and upper bound on u at x, as lines u = c + m·x.
-        let (mut lower, mut upper) = ((f64::NEG_INFINITY, 0.0, 0.0), (f64::INFINITY, 0.0, 0.0));
+        // The active lower and upper bound on u at x, and their planes. Each
+        // bound is (γ − βx)/α, not γ/α − (β/α)x, and the step is Newton's on
+        // f = L − U from those values: where a joint's θ' is near zero the
+        // split terms are huge and their difference is rounding (fig3 at
+        // 0.025 mm stopped where θ1' crosses zero).
+        let (mut lower, mut upper) = (
+            (f64::NEG_INFINITY, HalfPlane::default()),
+            (f64::INFINITY, HalfPlane::default()),
+        );
         for p in planes.iter().filter(|p| p.alpha != 0.0) {
-            let (c, m) = (p.gamma / p.alpha, -p.beta / p.alpha);
-            let v = c + m * x;
+            let v = (p.gamma - p.beta * x) / p.alpha;
             if p.alpha > 0.0 {
                 if v < upper.0 {
-                    upper = (v, c, m);
+                    upper = (v, *p);
                 }
             } else if v > lower.0 {
-                lower = (v, c, m);
+                lower = (v, *p);
             }
         }
         let tolerance = 1e-12 * (1.0 + lower.0.abs().min(upper.0.abs()));
         if lower.0 <= upper.0 + tolerance {
             return x;
         }
-        let slope = lower.2 - upper.2;
-        let next = (upper.1 - lower.1) / slope;
+        let (p, q) = (lower.1, upper.1);
+        let slope = q.beta / q.alpha - p.beta / p.alpha;
         // A non-increasing f above zero at x > 0 would contradict f(0) ≤ 0:
         // only rounding gets here, and standing still is the safe answer.
-        if !(slope > 0.0 && next < x) {
+        if !(slope > 0.0) {
             return 0.0;
         }
+        // On a steep piece x* can be closer to x than x's last digit: then
+        // one step down is the step.
+        let next = (x - (lower.0 - upper.0) / slope).min(x.next_down());
         x = next.max(0.0);
     }
     x
@@ -356,6 +365,40 @@ mod tests {
             let whole = time_optimal(&jp, &cap, limits, &scale);
             assert_eq!(local.x, whole.x, "stretch {first}..={last}");
             assert_eq!(local.controllable, whole.controllable);
+        }
+    }
+
+    /// A joint whose θ' is all but zero at a node bounds x alone (θ''x ≤ a);
+    /// its plane's u-bound is huge on both sides of x = γ/β. The largest
+    /// feasible x is that bound, not a stop: fig3 at 0.025 mm, where θ1'
+    /// crosses zero at a sample, stopped there (5.28 s against toppra's 5.00).
+    #[test]
+    fn a_near_zero_slope_bounds_x_without_stopping() {
+        for alpha in [1e-9, -1e-9, 1e-13, 3e-16] {
+            let planes = [
+                HalfPlane {
+                    alpha,
+                    beta: 50.0,
+                    gamma: 1.0,
+                },
+                HalfPlane {
+                    alpha: -alpha,
+                    beta: -50.0,
+                    gamma: 1.0,
+                },
+                HalfPlane {
+                    alpha: 2.3,
+                    beta: 78.0,
+                    gamma: 1.0,
+                },
+                HalfPlane {
+                    alpha: -2.3,
+                    beta: -78.0,
+                    gamma: 1.0,
+                },
+            ];
+            let x = largest_feasible_x(&planes, 1.0);
+            assert!((x - 1.0 / 50.0).abs() < 1e-9, "α {alpha}: x {x}");
         }
     }
 }
