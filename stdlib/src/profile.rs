@@ -299,13 +299,14 @@ struct Shaped {
 }
 
 impl Shaping {
-    /// The time law from the caps and scales; `changed` names the intervals
-    /// whose cap or scale changed since the last solve, if only those did.
+    /// The time law from the caps and scales; `changed` names the stretches
+    /// of intervals whose cap or scale changed since the last solve, if only
+    /// those did (disjoint, in order).
     fn shape(
         &mut self,
         path: &JointPath,
         limits: &MotionLimits,
-        changed: Option<(usize, usize)>,
+        changed: Option<&[(usize, usize)]>,
     ) -> Result<Shaped, Located> {
         let plain = |timing| Shaped {
             timing,
@@ -316,8 +317,12 @@ impl Shaping {
             Law::Follow => Ok(plain(node_timing(path, &self.cap)?)),
             Law::TimeOptimal => {
                 let solved = match (self.solved.take(), changed) {
-                    (Some(mut t), Some(range)) => {
-                        t.resolve(path, &self.cap, limits, &self.scale, range);
+                    (Some(mut t), Some(stretches)) => {
+                        // Each re-solve runs on until the solution is as it
+                        // was, so one after another they give the whole solve.
+                        for &range in stretches {
+                            t.resolve(path, &self.cap, limits, &self.scale, range);
+                        }
                         t
                     }
                     _ => topp::time_optimal(path, &self.cap, limits, &self.scale),
@@ -354,10 +359,12 @@ impl PlannedMove {
             return false;
         }
         let s = &mut self.shaping;
-        let mut changed = (usize::MAX, 0);
+        // Each excess's stretch is re-solved on its own: one hull of two
+        // excesses 28 m apart on a blended sawtooth re-solved half the path.
+        let mut changed: Vec<(usize, usize)> = Vec::with_capacity(excess.len());
         for e in excess {
             let (first, last) = retime::intervals_spanning(path, e.lambda);
-            changed = (changed.0.min(first), changed.1.max(last));
+            changed.push((first, last));
             match (e.bound, s.law) {
                 (Bound::Velocity, Law::Formula) => {
                     for v in &mut s.cap[first..=last] {
@@ -377,7 +384,15 @@ impl PlannedMove {
                 }
             }
         }
-        let Ok(shaped) = s.shape(path, limits, Some(changed)) else {
+        changed.sort_unstable();
+        changed.dedup_by(|next, kept| {
+            let overlaps = next.0 <= kept.1 + 1;
+            if overlaps {
+                kept.1 = kept.1.max(next.1);
+            }
+            overlaps
+        });
+        let Ok(shaped) = s.shape(path, limits, Some(&changed)) else {
             self.retimable = false;
             return false;
         };

@@ -368,6 +368,40 @@ mod tests {
         }
     }
 
+    /// Stretches tightened at once and re-solved one by one (as a retiming
+    /// of excesses far apart does) give exactly the whole solve.
+    #[test]
+    fn resolving_disjoint_stretches_one_by_one_equals_a_whole_solve() {
+        let robot = Robot {
+            limits: MotionLimits {
+                vmax: [0.5; 3],
+                amax: [Some(1.0); 3],
+            },
+            ..paper_robot()
+        };
+        let jp = JointPath::sample(&robot, &fig3_path().unwrap(), &robot.home).unwrap();
+        let limits = &robot.limits;
+        let cap = with_stops(
+            &jp,
+            super::super::limits::IntervalBounds::collocated_node_bounds(&jp, limits),
+        );
+        let n = jp.intervals();
+        let stretches = [(n / 5, n / 5 + 4), (n / 2, n / 2 + 2), (n - 9, n - 3)];
+        let mut scale = vec![1.0; n];
+        let mut local = time_optimal(&jp, &cap, limits, &scale);
+        for &(first, last) in &stretches {
+            for k in first..=last {
+                scale[k] *= 0.8;
+            }
+        }
+        for &range in &stretches {
+            local.resolve(&jp, &cap, limits, &scale, range);
+        }
+        let whole = time_optimal(&jp, &cap, limits, &scale);
+        assert_eq!(local.x, whole.x);
+        assert_eq!(local.controllable, whole.controllable);
+    }
+
     /// A joint whose θ' is all but zero at a node bounds x alone (θ''x ≤ a);
     /// its plane's u-bound is huge on both sides of x = γ/β. The largest
     /// feasible x is that bound, not a stop: fig3 at 0.025 mm, where θ1'
