@@ -414,7 +414,10 @@ fn sample_edge_cases() {
     b.line_to(p(300.0, 0.0)).unwrap();
     let line = b.build().unwrap();
     assert_eq!(line.sample(0.5e-3).unwrap().len(), 601);
-    assert_eq!(line.sample(1.0).unwrap(), vec![0.0, line.length()]);
+    // A step longer than the segment still gives it two intervals (an inner
+    // sample to move at between two corners).
+    let l = line.length();
+    assert_eq!(line.sample(1.0).unwrap(), vec![0.0, 0.5 * l, l]);
     // 10⁵ points, the planner's size.
     let mut out = Vec::new();
     path.sample_points(path.length() / 100_000.0, &mut out)

@@ -323,3 +323,30 @@ fn time_optimal_on_a_fine_grid_does_not_stop_where_a_joint_turns() {
         "{fine} s against {coarse} s"
     );
 }
+
+/// A segment shorter than the resolution between two corners (the step
+/// between a zigzag's legs) is at rest at both ends and still traversed,
+/// by every profile that bounds acceleration.
+#[test]
+fn a_step_shorter_than_the_resolution_between_corners_is_traversed() {
+    use pmo_stdlib::geometry::PathBuilder;
+    use pmo_stdlib::reference::planar_mm;
+    let robot = Robot {
+        limits: MotionLimits {
+            vmax: [0.5; 3],
+            amax: [Some(1.0); 3],
+        },
+        ..paper_robot()
+    };
+    let mut b = PathBuilder::new(planar_mm(350.0, 100.0));
+    b.line_to(planar_mm(450.0, 100.0)).unwrap();
+    b.line_to(planar_mm(450.0, 100.2)).unwrap();
+    b.line_to(planar_mm(350.0, 100.2)).unwrap();
+    let path = b.build().unwrap();
+    let start = joint_path::solve(&robot, &path.start(), &robot.home).unwrap();
+    let jp = JointPath::sample(&robot, &path, &start).unwrap();
+    for p in [Profile::TimeOptimal, Profile::Cruise] {
+        let planned = plan(&jp, &robot, p).unwrap();
+        assert!(planned.timing.duration().is_finite());
+    }
+}

@@ -96,13 +96,17 @@ const MAX_SAMPLE_ANGLE: f64 = 0.005;
 const MIN_ARC_STEP: f64 = 0.25;
 
 /// Number of equal intervals for a segment at resolution `step`, as f64 so
-/// that absurd counts are caught before any conversion.
+/// that absurd counts are caught before any conversion. At least two: a
+/// segment shorter than the step between two corners, where the motion is
+/// at rest at both ends, needs an inner sample to move at (a 0.2 mm step
+/// between the legs of a zigzag was refused, "no joint velocity is allowed
+/// there").
 fn segment_intervals(seg: &Segment, step: f64) -> f64 {
     let step = match seg {
         Segment::Arc { radius, .. } => step.min(radius * MAX_SAMPLE_ANGLE).max(step * MIN_ARC_STEP),
         Segment::Line { .. } => step,
     };
-    intervals(seg.length(), step)
+    intervals(seg.length(), step).max(2.0)
 }
 
 /// Number of equal intervals of at most `step` for a segment of length
