@@ -9,6 +9,9 @@ use crate::geometry::{Path, Point};
 use crate::kinematics::KinematicsError;
 use crate::robot::{Choice, Robot, Workspace};
 
+/// (dθ/dλ, d²θ/dλ²) of the three joints at a sample.
+pub type Derivatives = ([f64; 3], [f64; 3]);
+
 /// Joint angles θ1–θ3 at samples along a path.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct JointPath {
@@ -50,7 +53,7 @@ impl JointPath {
     /// dθ/dλ and d²θ/dλ² at sample `i`, from the slopes of the neighbouring
     /// intervals (second-order accurate on a non-uniform grid; one-sided at the
     /// ends, where the second derivative is that of the nearest inner sample).
-    pub fn derivatives_at(&self, i: usize) -> ([f64; 3], [f64; 3]) {
+    pub fn derivatives_at(&self, i: usize) -> Derivatives {
         let n = self.intervals();
         if n == 0 {
             return ([0.0; 3], [0.0; 3]);
@@ -119,7 +122,7 @@ impl JointPath {
 
     /// (θ', θ'') at sample `i` seen from the interval before it alone; `None`
     /// at the start. See [`Self::carried`].
-    pub fn incoming(&self, i: usize) -> Option<([f64; 3], [f64; 3])> {
+    pub fn incoming(&self, i: usize) -> Option<Derivatives> {
         let k = i.checked_sub(1)?;
         let near = (k >= 1 && self.is_smooth(k)).then(|| self.curvature(k - 1));
         let far = (k >= 2 && self.is_smooth(k - 1)).then(|| self.curvature(k - 2));
@@ -129,7 +132,7 @@ impl JointPath {
 
     /// (θ', θ'') at sample `i` seen from the interval after it alone; `None`
     /// at the end. See [`Self::carried`].
-    pub fn outgoing(&self, i: usize) -> Option<([f64; 3], [f64; 3])> {
+    pub fn outgoing(&self, i: usize) -> Option<Derivatives> {
         let n = self.intervals();
         if i >= n {
             return None;
@@ -160,7 +163,7 @@ impl JointPath {
         far: Option<[f64; 3]>,
         between: f64,
         sign: f64,
-    ) -> ([f64; 3], [f64; 3]) {
+    ) -> Derivatives {
         let c = near.unwrap_or([0.0; 3]);
         // dθ''/dλ towards the end, per metre.
         let growth = match (near, far) {
@@ -174,6 +177,21 @@ impl JointPath {
         )
     }
 
+    /// (θ', θ'') at the start and at the end of interval `k`: each side's
+    /// own where the joint path is not smooth (a corner, or where segments
+    /// meet and the curvature may jump), else the sample's. A finite
+    /// difference across such a sample would average the two sides and let
+    /// the tighter one exceed its limit.
+    pub fn interval_ends(&self, k: usize) -> (Derivatives, Derivatives) {
+        let rough = |i: usize| self.is_corner(i) || self.is_boundary(i);
+        let start = rough(k).then(|| self.outgoing(k)).flatten();
+        let end = rough(k + 1).then(|| self.incoming(k + 1)).flatten();
+        (
+            start.unwrap_or_else(|| self.derivatives_at(k)),
+            end.unwrap_or_else(|| self.derivatives_at(k + 1)),
+        )
+    }
+
     /// θ at fraction `f` ∈ [0, 1] of interval `k`: the cubic Hermite curve
     /// through its end samples with their tangents (each side's own at a
     /// corner or where segments meet). The chord between samples is off the
@@ -183,16 +201,7 @@ impl JointPath {
     pub fn interpolate(&self, k: usize, f: f64) -> [f64; 3] {
         let (a, b) = (self.q[k], self.q[k + 1]);
         let h = self.interval_length(k);
-        let start = match self.is_corner(k) || self.is_boundary(k) {
-            true => self.outgoing(k).map(|d| d.0),
-            false => None,
-        };
-        let end = match self.is_corner(k + 1) || self.is_boundary(k + 1) {
-            true => self.incoming(k + 1).map(|d| d.0),
-            false => None,
-        };
-        let ma = start.unwrap_or_else(|| self.derivatives_at(k).0);
-        let mb = end.unwrap_or_else(|| self.derivatives_at(k + 1).0);
+        let ((ma, _), (mb, _)) = self.interval_ends(k);
         let (f2, f3) = (f * f, f * f * f);
         let (h00, h10, h01, h11) = (
             2.0 * f3 - 3.0 * f2 + 1.0,

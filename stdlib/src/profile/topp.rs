@@ -16,7 +16,7 @@
 //! is a tiny 2-D linear programme, solved exactly by a Newton
 //! search on the active constraints instead of a general LP solver.
 
-use crate::joint_path::JointPath;
+use crate::joint_path::{Derivatives, JointPath};
 use crate::robot::MotionLimits;
 
 /// One constraint α·u + β·x ≤ γ.
@@ -29,33 +29,6 @@ struct HalfPlane {
 
 /// At most 3 joints × 2 sides × 2 ends + 2 reachability sides.
 const MAX_CONSTRAINTS: usize = 14;
-
-type Derivatives = ([f64; 3], [f64; 3]);
-
-/// dθ/dλ and d²θ/dλ² at the start and at the end of every interval. Where
-/// segments meet, the path's curvature jumps (a line into an arc) and at a
-/// corner its tangent does too: there each interval takes its own side's
-/// derivatives, since a finite difference across the junction would average
-/// the two sides and let the tighter one exceed its limit (the speed at a
-/// corner is zero, so the kink itself costs no acceleration).
-fn interval_derivatives(path: &JointPath) -> Vec<(Derivatives, Derivatives)> {
-    let nodes: Vec<_> = (0..path.lambda.len())
-        .map(|i| path.derivatives_at(i))
-        .collect();
-    let mut out: Vec<_> = (0..path.intervals())
-        .map(|i| (nodes[i], nodes[i + 1]))
-        .collect();
-    let junctions = (1..path.intervals()).filter(|&i| path.is_boundary(i));
-    for b in path.corners.iter().copied().chain(junctions) {
-        if let (Some(outgoing), true) = (path.outgoing(b), b < out.len()) {
-            out[b].0 = outgoing;
-        }
-        if let (Some(incoming), Some(k)) = (path.incoming(b), b.checked_sub(1)) {
-            out[k].1 = incoming;
-        }
-    }
-    out
-}
 
 /// The acceleration constraints of interval `i` at both its ends, each limit
 /// times the interval's `scale` (≤ 1 where a retiming tightened it), plus
@@ -172,14 +145,15 @@ fn max_u(planes: &[HalfPlane], x: f64) -> f64 {
 
 /// The time-optimal motion on a grid: x = λ̇² at every node, and the largest
 /// x at each node from which the end (and every corner) can still be reached
-/// at rest (the controllable set, the acceleration-feasible bound). Kept
-/// with its inputs' derivatives so that a retiming can re-solve only the
-/// stretch it changed ([`TimeOptimal::resolve`]).
+/// at rest (the controllable set, the acceleration-feasible bound). Kept so
+/// that a retiming can re-solve only the stretch it changed
+/// ([`TimeOptimal::resolve`]). The joints' derivatives are recomputed from
+/// the samples at every step rather than stored: 96 bytes an interval, half
+/// the planner's memory on a long path.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimeOptimal {
     pub x: Vec<f64>,
     pub controllable: Vec<f64>,
-    derivatives: Vec<(Derivatives, Derivatives)>,
 }
 
 /// `cap` with the nodes where the motion must be at rest set to zero: both
@@ -209,7 +183,6 @@ pub fn time_optimal(
     let mut t = TimeOptimal {
         x: vec![0.0; n + 1],
         controllable: vec![0.0; n + 1],
-        derivatives: interval_derivatives(path),
     };
     t.backward(path, cap, limits, scale, n, None);
     t.forward(path, limits, scale, 0, None);
@@ -304,7 +277,7 @@ impl TimeOptimal {
         constraints(
             path,
             limits,
-            self.derivatives[i],
+            path.interval_ends(i),
             (i, scale[i]),
             next,
             planes,
@@ -324,7 +297,6 @@ pub fn controllable(
     let mut t = TimeOptimal {
         x: Vec::new(),
         controllable: vec![0.0; n + 1],
-        derivatives: interval_derivatives(path),
     };
     t.backward(path, cap, limits, scale, n, None);
     t.controllable
