@@ -9,7 +9,14 @@
 use crate::kinematics::Puma560;
 use crate::robot::MotionLimits;
 use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
+use std::io::{self, Write};
+
+mod binary;
+mod from_pulses;
+mod stored;
+
+pub use binary::{BINARY_MAGIC, BinaryError};
+pub use stored::StoredError;
 
 /// Number of axes of the card (the PCL-832 has three).
 pub const AXES: usize = 3;
@@ -202,12 +209,10 @@ pub struct TrajectorySample {
 
 /// The version of the program format this build writes. Version 1 had no
 /// `format` field and no setting changes; it reads as a version-2 program
-/// without changes.
-pub const FORMAT_VERSION: u32 = 2;
-
-fn format_v1() -> u32 {
-    1
-}
+/// without changes. Version 3 writes the cycle-0 state as `start` and the
+/// trajectory only when asked; a file without one reads with the trajectory
+/// the pulses command ([`PulseProgram::planned_from_pulses`]).
+pub const FORMAT_VERSION: u32 = 3;
 
 /// A card or robot setting that changes between two moves, from `cycle` on.
 ///
@@ -241,20 +246,27 @@ pub enum Setting {
     Limits { limits: MotionLimits },
 }
 
-/// A whole compiled program.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// A whole compiled program. It is (de)serialised as its stored form
+/// ([`stored`]): with its trajectory, and read from any older version.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(try_from = "stored::Stored")]
 pub struct PulseProgram {
-    /// [`FORMAT_VERSION`] when written by this build.
-    #[serde(default = "format_v1")]
+    /// The version of the file it was read from; [`FORMAT_VERSION`] when
+    /// compiled by this build (a writer always writes the newest).
     pub format: u32,
     pub header: Header,
     pub runs: Vec<PulseRun>,
     pub moves: Vec<MoveRecord>,
     /// Settings that change after cycle 0, in cycle order.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub changes: Vec<SettingChange>,
-    /// Planned state at cycle 0 and at the end of every cycle.
+    /// Planned state at cycle 0 and at the end of every cycle: never empty.
     pub trajectory: Vec<TrajectorySample>,
+}
+
+impl Serialize for PulseProgram {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.written(true).serialize(s)
+    }
 }
 
 impl PulseProgram {
@@ -448,34 +460,53 @@ impl PulseProgram {
         peak
     }
 
+    /// The program as pretty JSON, with its trajectory (a convenience for
+    /// small programs: [`PulseProgram::write_json`] streams).
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a pulse program always serialises")
+    }
+
+    /// Streams the program as pretty JSON into `w` (buffered by the caller),
+    /// the trajectory only `with_trajectory`.
+    pub fn write_json(&self, w: impl Write, with_trajectory: bool) -> io::Result<()> {
+        serde_json::to_writer_pretty(w, &self.written(with_trajectory)).map_err(io::Error::from)
+    }
+
+    /// The stored form, to embed in a larger JSON document (as `pmo compile`
+    /// puts it beside its summary).
+    pub fn stored(&self, with_trajectory: bool) -> impl Serialize + '_ {
+        self.written(with_trajectory)
     }
 
     /// Reads a program of this build's [`FORMAT_VERSION`] or older; a newer
     /// one is refused rather than half understood.
     pub fn from_json(text: &str) -> Result<Self, serde_json::Error> {
-        let program: PulseProgram = serde_json::from_str(text)?;
-        if program.format > FORMAT_VERSION {
-            return Err(serde::de::Error::custom(format!(
-                "the program is of format {}, this pmo reads formats up to {FORMAT_VERSION}; use a newer pmo",
-                program.format
-            )));
-        }
-        Ok(program)
+        serde_json::from_str(text)
+    }
+
+    /// [`PulseProgram::from_json`] from a reader, without holding the text.
+    pub fn read_json(r: impl io::Read) -> Result<Self, serde_json::Error> {
+        serde_json::from_reader(r)
     }
 
     /// One row per DDA cycle: cycle, end time, pulses per axis, planned θ1–θ3 at the end of the cycle.
     pub fn to_csv(&self) -> String {
-        let mut out =
-            String::from("cycle,t_s,pulses_1,pulses_2,pulses_3,theta1_rad,theta2_rad,theta3_rad\n");
+        let mut out = Vec::new();
+        self.write_csv(&mut out)
+            .expect("writing into memory cannot fail");
+        String::from_utf8(out).expect("the CSV is ASCII")
+    }
+
+    /// [`PulseProgram::to_csv`] streamed into `w` (buffered by the caller).
+    pub fn write_csv(&self, mut w: impl Write) -> io::Result<()> {
+        w.write_all(b"cycle,t_s,pulses_1,pulses_2,pulses_3,theta1_rad,theta2_rad,theta3_rad\n")?;
         for (j, (p, s)) in self
             .pulses()
             .zip(self.trajectory.iter().skip(1))
             .enumerate()
         {
-            let _ = writeln!(
-                out,
+            writeln!(
+                w,
                 "{},{:.6},{},{},{},{:.9},{:.9},{:.9}",
                 j + 1,
                 s.t,
@@ -485,8 +516,8 @@ impl PulseProgram {
                 s.q[0],
                 s.q[1],
                 s.q[2]
-            );
+            )?;
         }
-        out
+        Ok(())
     }
 }

@@ -5,7 +5,7 @@
 use pmo_stdlib::compiler::MotionCompiler;
 use pmo_stdlib::hold;
 use pmo_stdlib::profile::Profile;
-use pmo_stdlib::program::{PulseProgram, Setting};
+use pmo_stdlib::program::{FORMAT_VERSION, PulseProgram, Setting};
 use pmo_stdlib::reference::{fig3_path, paper_card, paper_robot};
 use proptest::prelude::*;
 
@@ -136,7 +136,9 @@ fn settings_changed_between_moves_are_recorded_at_their_cycle() {
 fn a_program_of_format_1_reads_as_one_without_changes() {
     let p = fig3_program(Profile::TimeOptimal);
     let mut json: serde_json::Value = serde_json::from_str(&p.to_json()).unwrap();
-    json.as_object_mut().unwrap().remove("format");
+    let fields = json.as_object_mut().unwrap();
+    fields.remove("format");
+    fields.remove("start");
     let old = PulseProgram::from_json(&json.to_string()).unwrap();
     assert_eq!(old.format, 1);
     assert!(old.changes.is_empty());
@@ -146,7 +148,12 @@ fn a_program_of_format_1_reads_as_one_without_changes() {
 #[test]
 fn a_program_of_a_newer_format_is_refused() {
     let p = fig3_program(Profile::TimeOptimal);
-    let text = p.to_json().replacen("\"format\": 2", "\"format\": 3", 1);
+    let newer = FORMAT_VERSION + 1;
+    let text = p.to_json().replacen(
+        &format!("\"format\": {FORMAT_VERSION}"),
+        &format!("\"format\": {newer}"),
+        1,
+    );
     let e = PulseProgram::from_json(&text).unwrap_err();
-    assert!(e.to_string().contains("format 3"), "{e}");
+    assert!(e.to_string().contains(&format!("format {newer}")), "{e}");
 }
