@@ -153,16 +153,21 @@ pub fn source_hash(source: &str) -> String {
     format!("fnv1a64:{h:016x}")
 }
 
-/// The JSON `pmo compile` writes: the summary alongside the full program.
-pub fn program_json(p: &PulseProgram) -> String {
+/// Streams the JSON `pmo compile` writes into `w` (buffered by the caller):
+/// the summary alongside the program, its trajectory only `with_trajectory`.
+pub fn write_program_json(
+    w: impl std::io::Write,
+    p: &PulseProgram,
+    with_trajectory: bool,
+) -> std::io::Result<()> {
     #[derive(Serialize)]
-    struct Out<'a> {
+    struct Out<P> {
         summary: Summary,
-        program: &'a PulseProgram,
+        program: P,
     }
-    serde_json::to_string_pretty(&Out {
+    let out = Out {
         summary: Summary::of(p),
-        program: p,
-    })
-    .unwrap_or_else(|_| "{}".into())
+        program: p.stored(with_trajectory),
+    };
+    serde_json::to_writer_pretty(w, &out).map_err(std::io::Error::from)
 }

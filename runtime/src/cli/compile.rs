@@ -1,18 +1,30 @@
-//! `pmo compile FILE [-o OUT] [--format json|csv]`.
+//! `pmo compile FILE [-o OUT] [--format json|csv|binary] [--trajectory]`.
 //!
-//! The output is written atomically ([`files::write_atomically`]) and never
-//! onto the script itself.
+//! The output is streamed, never built whole in memory: into a temporary
+//! file renamed over OUT once complete ([`files::write_atomically`]), never
+//! onto the script itself, or through a buffer to standard output.
 
+use std::io::{self, Write};
 use std::path::Path;
 
 use super::{EXIT_USAGE, Format, Output, compile_file, files};
-use crate::compile::program_json;
+use crate::compile::write_program_json;
 use crate::engine::Limits;
+use pmo_stdlib::program::PulseProgram;
+
+/// What `pmo compile` writes besides the program's pulses.
+#[derive(Debug, Clone, Copy)]
+pub struct CompileFlags {
+    pub format: Format,
+    /// Write the planned state of every cycle (JSON and binary; the CSV has
+    /// its angle columns always).
+    pub trajectory: bool,
+}
 
 pub fn run(
     path: &Path,
     output: Option<&Path>,
-    format: Format,
+    flags: CompileFlags,
     limits: &Limits,
     out: &mut Output,
 ) -> i32 {
@@ -29,19 +41,24 @@ pub fn run(
         Ok(c) => c,
         Err(code) => return code,
     };
-    let text = match format {
-        Format::Json => program_json(&c.program),
-        Format::Csv => c.program.to_csv(),
-    };
+    let mut program = c.program;
+    if !flags.trajectory && flags.format != Format::Csv {
+        // Not written: its memory (most of a long program's) goes now.
+        program.trajectory.truncate(1);
+        program.trajectory.shrink_to_fit();
+    }
+    let write = |w: &mut dyn Write| write_program(w, &program, flags);
     match output {
-        None => {
-            out.stdout.push_str(&text);
-            if !text.ends_with('\n') {
-                out.stdout.push('\n');
+        None => match out.stream_stdout(write) {
+            Ok(()) => 0,
+            Err(e) if e.kind() == io::ErrorKind::BrokenPipe => 0,
+            Err(e) => {
+                out.stderr
+                    .push_str(&format!("error: cannot write the standard output: {e}\n"));
+                EXIT_USAGE
             }
-            0
-        }
-        Some(o) => match files::write_atomically(o, text.as_bytes()) {
+        },
+        Some(o) => match files::write_atomically(o, write) {
             Ok(()) => 0,
             Err(e) => {
                 out.stderr
@@ -49,5 +66,16 @@ pub fn run(
                 EXIT_USAGE
             }
         },
+    }
+}
+
+fn write_program(w: &mut dyn Write, program: &PulseProgram, flags: CompileFlags) -> io::Result<()> {
+    match flags.format {
+        Format::Json => {
+            write_program_json(&mut *w, program, flags.trajectory)?;
+            w.write_all(b"\n")
+        }
+        Format::Csv => program.write_csv(w),
+        Format::Binary => program.write_binary(w, flags.trajectory),
     }
 }

@@ -4,7 +4,7 @@
 //! half-written one; and no output may replace the script it came from.
 
 use std::fs::{self, File, OpenOptions};
-use std::io::{self, Write};
+use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 /// A name beside `target` no other process of pmo uses at the same time.
@@ -21,17 +21,26 @@ fn resolved(path: &Path) -> PathBuf {
     fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
 }
 
-/// Writes `bytes` to `path` atomically (temporary file + rename); a path
-/// that is not a regular file (`/dev/stdout`, a pipe) is written directly.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
+/// Streams what `write` produces to `path` through a buffer (nothing but
+/// the buffer is held in memory), atomically: into a temporary file renamed
+/// over `path` once complete. A path that is not a regular file
+/// (`/dev/stdout`, a pipe) is written directly.
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> io::Result<()> {
     if fs::metadata(path).is_ok_and(|m| !m.is_file()) {
-        return fs::write(path, bytes);
+        let mut w = BufWriter::new(File::create(path)?);
+        write(&mut w)?;
+        return w.flush();
     }
     let target = resolved(path);
     let tmp = temporary_beside(&target);
     let written = (|| {
-        let mut f: File = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
-        f.write_all(bytes)?;
+        let f: File = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
+        let mut w = BufWriter::with_capacity(1 << 16, f);
+        write(&mut w)?;
+        let f = w.into_inner().map_err(io::IntoInnerError::into_error)?;
         f.sync_all()?;
         fs::rename(&tmp, &target)
     })();

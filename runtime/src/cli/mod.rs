@@ -8,6 +8,7 @@ mod check;
 mod compile;
 mod files;
 mod generate;
+mod program_file;
 mod progress;
 mod run;
 
@@ -89,8 +90,15 @@ pub enum Command {
         output: Option<PathBuf>,
         #[arg(long, value_enum, default_value_t = Format::Json)]
         format: Format,
+        /// Also write the planned state (time, θ1–θ3, arc length) of every
+        /// cycle: most of a long program's size. Without it, a reader
+        /// rebuilds the planned angles from the pulses.
+        #[arg(long)]
+        trajectory: bool,
     },
     /// Compile a script, execute it (simulator by default), report and plot.
+    /// FILE may also be a program `pmo compile` wrote (JSON named `*.json`,
+    /// or binary): it runs as compiled, on the simulator's defaults.
     ///
     /// Exit code 3: the program compiled but its execution stopped on a fault.
     Run {
@@ -159,8 +167,13 @@ pub enum Command {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
+    /// The summary and the program (read back by `pmo run`).
     Json,
+    /// One row per cycle: pulses and planned angles (not read back).
     Csv,
+    /// The program in pmo's little-endian layout (docs/program-format.md),
+    /// for long programs (read back by `pmo run`).
+    Binary,
 }
 
 /// Where the command's text goes: captured in tests, the terminal otherwise.
@@ -170,6 +183,30 @@ pub struct Output {
     pub stderr: String,
     /// Colour in rendered diagnostics.
     pub color: bool,
+    /// Results of any size ([`Output::stream_stdout`]) go straight to the
+    /// process's standard output (the `pmo` process), not into `stdout`.
+    pub direct: bool,
+}
+
+impl Output {
+    /// Streams a result that may be large (a long program) to standard
+    /// output through a buffer, or into `stdout` when captured (lossily if
+    /// not UTF-8).
+    pub(crate) fn stream_stdout(
+        &mut self,
+        write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+    ) -> std::io::Result<()> {
+        use std::io::Write as _;
+        if self.direct {
+            let mut w = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+            write(&mut w)?;
+            return w.flush();
+        }
+        let mut bytes = Vec::new();
+        write(&mut bytes)?;
+        self.stdout.push_str(&String::from_utf8_lossy(&bytes));
+        Ok(())
+    }
 }
 
 /// Runs the command line `args` (program name first); returns the exit code.
@@ -194,7 +231,11 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
             file,
             output,
             format,
-        } => compile::run(&file, output.as_deref(), format, &limits, out),
+            trajectory,
+        } => {
+            let flags = compile::CompileFlags { format, trajectory };
+            compile::run(&file, output.as_deref(), flags, &limits, out)
+        }
         Command::Run {
             file,
             card,
@@ -258,6 +299,7 @@ fn parse_port(text: &str) -> Result<u16, String> {
 pub fn main() -> i32 {
     let mut out = Output {
         color: std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none(),
+        direct: true,
         ..Default::default()
     };
     let code = main_with(std::env::args_os().collect(), &mut out);

@@ -1,5 +1,6 @@
-//! `pmo run FILE`: compile, execute on the simulator (default) or the real
-//! PCL-832, report how well the arm followed, and write the plots.
+//! `pmo run FILE`: compile (or read the program `pmo compile` wrote), execute
+//! on the simulator (default) or the real PCL-832, report how well the arm
+//! followed, and write the plots.
 //!
 //! Execution comes strictly after a successful compile, so nothing that
 //! failed a check is ever sent to a card; the executor checks the program
@@ -9,12 +10,14 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::AtomicU64;
 
-use super::{EXIT_USAGE, Output, compile_file, display_name, files, progress};
-use crate::compile::{CompileOutput, Summary};
+use super::{EXIT_USAGE, Output, compile_file, display_name, files, program_file, progress};
+use crate::compile::Summary;
 use crate::driver::Pcl832Config;
+use crate::driver::regs::DEFAULT_BASE;
 use crate::engine::Limits;
 use crate::exec::{self, ExecOptions, ExecutionReport, Pacing, StopRequest};
 use crate::plots::{self, PlotOptions, RunTrace};
+use crate::sim::SimParams;
 use pmo_stdlib::program::PulseProgram;
 
 /// Exit code: the program compiled but its execution stopped on a fault.
@@ -44,15 +47,49 @@ pub struct RunOptions {
     pub json: bool,
 }
 
+/// What runs: a compiled script, or a program file with the simulator's
+/// defaults (the `card` block's simulator settings live in the script).
+struct Loaded {
+    program: PulseProgram,
+    sim: SimParams,
+    base: u16,
+    /// How the program was got, for the summary's first line.
+    how: &'static str,
+}
+
+fn load(path: &Path, limits: &Limits, out: &mut Output) -> Result<Loaded, i32> {
+    if program_file::is_program(path) {
+        return match program_file::read(path) {
+            Ok(program) => Ok(Loaded {
+                program,
+                sim: SimParams::default(),
+                base: DEFAULT_BASE,
+                how: "read",
+            }),
+            Err(message) => {
+                out.stderr.push_str(&format!("error: {message}\n"));
+                Err(EXIT_USAGE)
+            }
+        };
+    }
+    let (_, c) = compile_file(path, limits, out)?;
+    Ok(Loaded {
+        program: c.program,
+        sim: c.sim,
+        base: c.base,
+        how: "compiled",
+    })
+}
+
 pub fn run(path: &Path, options: &RunOptions, limits: &Limits, out: &mut Output) -> i32 {
-    let (_, compiled) = match compile_file(path, limits, out) {
-        Ok(c) => c,
+    let loaded = match load(path, limits, out) {
+        Ok(l) => l,
         Err(code) => return code,
     };
-    let program = &compiled.program;
+    let program = &loaded.program;
     let summary = Summary::of(program);
-    let base = options.base.unwrap_or(compiled.base);
-    let report = match execute(program, &compiled, base, options) {
+    let base = options.base.unwrap_or(loaded.base);
+    let report = match execute(program, loaded.sim, base, options) {
         Ok(r) => r,
         Err(message) => {
             out.stderr.push_str(&format!("error: {message}\n"));
@@ -80,7 +117,7 @@ pub fn run(path: &Path, options: &RunOptions, limits: &Limits, out: &mut Output)
         out.stdout.push('\n');
     } else {
         out.stdout
-            .push_str(&format!("{}: compiled\n", display_name(path)));
+            .push_str(&format!("{}: {}\n", display_name(path), loaded.how));
         out.stdout.push_str(&summary.to_text());
         out.stdout
             .push_str(&execution_text(&report, options.target));
@@ -108,7 +145,7 @@ pub fn run(path: &Path, options: &RunOptions, limits: &Limits, out: &mut Output)
 
 fn execute(
     program: &PulseProgram,
-    compiled: &CompileOutput,
+    sim: SimParams,
     base: u16,
     options: &RunOptions,
 ) -> Result<ExecutionReport, String> {
@@ -133,7 +170,7 @@ fn execute(
                 position_tolerance: Some(options.position_tolerance),
                 ..ExecOptions::default()
             };
-            exec::simulate(program, compiled.sim.clone(), &opts).map_err(|e| e.to_string())
+            exec::simulate(program, sim, &opts).map_err(|e| e.to_string())
         }
         Target::Pcl832 => {
             let opts = ExecOptions {

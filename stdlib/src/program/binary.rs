@@ -33,7 +33,9 @@ pub enum BinaryError {
     Magic,
     #[error("the file ends early: it is truncated ({0})")]
     Truncated(&'static str),
-    #[error("{what} claims {claimed} bytes, but only {left} remain in the file: it is corrupt")]
+    #[error(
+        "{what} would take {claimed} bytes, but only {left} remain in the file: it is truncated or corrupt"
+    )]
     Length {
         what: &'static str,
         claimed: u128,
@@ -62,7 +64,7 @@ struct Meta<H, S, M, C> {
 
 impl PulseProgram {
     /// Writes the binary form to `w` (a buffered writer: records go out one by one).
-    pub fn write_binary(&self, w: &mut impl Write, with_trajectory: bool) -> io::Result<()> {
+    pub fn write_binary(&self, mut w: impl Write, with_trajectory: bool) -> io::Result<()> {
         let view = self.written(with_trajectory);
         let meta = serde_json::to_vec(&Meta {
             header: view.header,
