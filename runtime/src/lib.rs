@@ -81,6 +81,7 @@ pub mod repl;
 pub mod session;
 pub mod sim;
 pub mod summary;
+pub mod thinning;
 
 /// The Rust examples of docs/embedding.md, run as doctests.
 #[cfg(doctest)]

@@ -50,6 +50,7 @@ fn empty_program_plots_without_panicking() {
     let trace = RunTrace {
         actual_q: Some(&[]),
         following_error: Some(&[]),
+        ..RunTrace::default()
     };
     let (_, names) = plot(&program, &trace, "empty-run");
     assert!(names.contains(&"following_error.svg".to_string()));
@@ -67,6 +68,7 @@ fn single_cycle_program_plots() {
     let trace = RunTrace {
         actual_q: Some(&q),
         following_error: Some(&e),
+        ..RunTrace::default()
     };
     let (dir, _) = plot(&program, &trace, "single");
     assert!(read(&dir, "pulses.svg").contains("1 cycles"));
@@ -86,6 +88,7 @@ fn joint_1_moving_gives_a_top_view_and_theta1() {
     let trace = RunTrace {
         actual_q: None,
         following_error: Some(&e),
+        ..RunTrace::default()
     };
     let (dir, _) = plot(&program, &trace, "spatial");
     let path = read(&dir, "path.svg");

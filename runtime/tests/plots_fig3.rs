@@ -154,6 +154,7 @@ fn executed_fig3_adds_dashed_curves_and_the_following_error() {
     let trace = RunTrace {
         actual_q: Some(&actual),
         following_error: Some(&error),
+        ..RunTrace::default()
     };
     let files = write_plots(&program, &trace, &options(&dir, true)).unwrap();
     assert_eq!(
@@ -211,10 +212,7 @@ fn docs_images() {
     let source = std::fs::read_to_string(root.join("examples/fig3.pmo")).unwrap();
     let compiled = compile(&source, &CompileOptions::default()).unwrap();
     let report = simulate(&compiled.program, compiled.sim, &ExecOptions::default()).unwrap();
-    let trace = RunTrace {
-        actual_q: Some(&report.traces.joint_angles),
-        following_error: Some(&report.traces.error),
-    };
+    let trace = RunTrace::of(&report.traces);
     let files = write_plots(
         &compiled.program,
         &trace,

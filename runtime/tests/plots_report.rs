@@ -224,10 +224,7 @@ fn the_path_speed_is_drawn_under_the_planners_bounds_with_the_energy() {
 fn path_error_in_mm_is_drawn_beside_the_following_error_in_pulses() {
     let program = fig3_program(Profile::Cruise);
     let report = simulate(&program, SimParams::default(), &ExecOptions::default()).unwrap();
-    let trace = RunTrace {
-        actual_q: Some(&report.traces.joint_angles),
-        following_error: Some(&report.traces.error),
-    };
+    let trace = RunTrace::of(&report.traces);
     let dir = plot(&program, &trace, "path-error", "fig3.pmo");
     let fe = read(&dir, "following_error.svg");
     let texts = texts(&fe);
@@ -249,6 +246,7 @@ fn path_error_in_mm_is_drawn_beside_the_following_error_in_pulses() {
     let angles_only = RunTrace {
         actual_q: Some(&report.traces.joint_angles),
         following_error: None,
+        ..RunTrace::default()
     };
     let dir = plot(&program, &angles_only, "path-error-only", "fig3.pmo");
     let fe = read(&dir, "following_error.svg");
@@ -312,6 +310,7 @@ fn long_programs_are_thinned_per_pixel_column_and_keep_their_peaks() {
     let trace = RunTrace {
         actual_q: Some(&actual),
         following_error: Some(&error),
+        ..RunTrace::default()
     };
     let dir = plot(&program, &trace, "long", "long.pmo");
     for file in [

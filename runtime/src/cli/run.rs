@@ -168,6 +168,7 @@ fn execute(
                 stop: Some(stop),
                 progress: Some(progress),
                 position_tolerance: Some(options.position_tolerance),
+                trace_buckets: Some(plots::PLOT_BUCKETS),
                 ..ExecOptions::default()
             };
             exec::simulate(program, sim, &opts).map_err(|e| e.to_string())
@@ -178,6 +179,7 @@ fn execute(
                 stop: Some(stop),
                 progress: Some(progress),
                 position_tolerance: Some(options.position_tolerance),
+                trace_buckets: Some(plots::PLOT_BUCKETS),
                 ..ExecOptions::default()
             };
             let config = Pcl832Config {
@@ -263,10 +265,7 @@ fn write_plots(
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let trace = RunTrace {
-        actual_q: Some(&report.traces.joint_angles),
-        following_error: Some(&report.traces.error),
-    };
+    let trace = RunTrace::of(&report.traces);
     let staging = files::Staging::beside(&dir)
         .map_err(|e| format!("cannot write plots beside {}: {e}", dir.display()))?;
     let opts = PlotOptions {

@@ -10,7 +10,8 @@ use pmo_stdlib::program::{PulseProgram, PulseTriple, Setting};
 
 use super::feed::{Feed, Phase};
 use super::report::{AxisReport, ExecutionReport, Fault, FaultKind, HoldReport, Lateness, Outcome};
-use super::{ExecError, ExecOptions, Pacing, StopLevel, Traces};
+use super::trace_record::TraceRecorder;
+use super::{ExecError, ExecOptions, Pacing, StopLevel};
 use crate::card::{AXES, Card, CardError};
 use crate::driver::port::sleep_until;
 
@@ -183,7 +184,7 @@ impl<C: Card> Executor<C> {
             .collect();
         let mut run = Run {
             stats: Stats::default(),
-            traces: Traces::default(),
+            traces: TraceRecorder::new(options.record_traces, options.trace_buckets),
             lateness: Lateness {
                 min_margin_s: f64::INFINITY,
                 ..Lateness::default()
@@ -269,7 +270,7 @@ impl<C: Card> Executor<C> {
             final_joint_error_rad,
             card_left_safe,
             hold: run.hold,
-            traces: run.traces,
+            traces: run.traces.finish(),
         })
     }
 
@@ -421,12 +422,7 @@ impl<C: Card> Executor<C> {
             s.max[i] = s.max[i].max(e[i].unsigned_abs());
             s.sum_sq[i] += f64::from(e[i]) * f64::from(e[i]);
         }
-        if options.record_traces {
-            run.traces.error.push(e);
-            if let Some(q) = self.card.joint_angles() {
-                run.traces.joint_angles.push(q);
-            }
-        }
+        run.traces.record(e, self.card.joint_angles(), period);
         if let Some(limit) = options.following_error_limit
             && let Some(i) = (0..AXES).find(|&i| e[i].unsigned_abs() > limit)
         {
@@ -472,7 +468,7 @@ impl<C: Card> Executor<C> {
 /// The counters of one run.
 struct Run {
     stats: Stats,
-    traces: Traces,
+    traces: TraceRecorder,
     lateness: Lateness,
     wake_sum: f64,
     /// Cycles run (program, hold and settling).

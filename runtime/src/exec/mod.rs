@@ -25,6 +25,7 @@ mod executor;
 mod feed;
 pub mod report;
 mod stop;
+mod trace_record;
 
 pub use executor::{CycleControl, CycleInfo, CycleObserver, Executor};
 pub use report::{
@@ -74,6 +75,11 @@ pub struct ExecOptions {
     pub position_tolerance: Option<u32>,
     /// Record per-cycle traces (error counters, joint angles).
     pub record_traces: bool,
+    /// Thin the traces as they are recorded to about this many buckets of
+    /// cycles, keeping each bucket's first, last, lowest and highest
+    /// samples ([`crate::thinning`]): bounded memory for runs of any length.
+    /// `None` (the default): every cycle. `pmo run` thins.
+    pub trace_buckets: Option<usize>,
     /// Pressed from elsewhere (Ctrl-C handler, REPL, host): a feed hold, then
     /// a stop at once ([`StopRequest`]).
     #[serde(skip)]
@@ -94,6 +100,7 @@ impl Default for ExecOptions {
             settle_cycles: 40,
             position_tolerance: Some(DEFAULT_POSITION_TOLERANCE),
             record_traces: true,
+            trace_buckets: None,
             stop: None,
             observer: None,
             progress: None,

@@ -151,13 +151,31 @@ pub struct Lateness {
     pub min_margin_s: f64,
 }
 
-/// Per-cycle traces, sample k at the end of DDA cycle k.
+/// Per-cycle traces: sample k at the end of DDA cycle k, or, thinned as
+/// they were recorded ([`ExecOptions::trace_buckets`](crate::exec::ExecOptions::trace_buckets)),
+/// the samples of the cycles in `cycles`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Traces {
     /// Error counter per card axis (axis − 1), pulses.
     pub error: Vec<[i32; 3]>,
     /// Actual joint angles θ1–θ3, rad (empty when the card cannot report them).
     pub joint_angles: Vec<[f64; 3]>,
+    /// Thinned: the cycle (0-based, settling cycles after the program's) of
+    /// each sample. Empty when every cycle was kept.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cycles: Vec<u64>,
+    /// Thinned, with angles: the executed joint velocity and acceleration
+    /// (rad/s, rad/s²) of each sample, backward differences over the
+    /// consecutive cycles as they ran (NaN in the first cycles).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub joint_rates: Vec<[[f64; 3]; 2]>,
+}
+
+impl Traces {
+    /// The cycle sample `i` belongs to.
+    pub fn cycle(&self, i: usize) -> u64 {
+        self.cycles.get(i).copied().unwrap_or(i as u64)
+    }
 }
 
 /// The result of running a pulse program on a card or the simulator.

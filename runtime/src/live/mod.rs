@@ -287,10 +287,7 @@ impl Live {
         let (Some(last), Some(program)) = (&self.last, self.last_program()) else {
             return Err("nothing has moved yet".into());
         };
-        let trace = crate::plots::RunTrace {
-            actual_q: Some(&last.report.traces.joint_angles),
-            following_error: Some(&last.report.traces.error),
-        };
+        let trace = crate::plots::RunTrace::of(&last.report.traces);
         let opts = crate::plots::PlotOptions {
             dir: dir.to_path_buf(),
             png: false,

@@ -22,6 +22,7 @@ mod style;
 mod thin;
 mod title;
 
+use crate::exec::Traces;
 use joint_rates::Rate;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -30,15 +31,41 @@ use std::path::{Path, PathBuf};
 
 pub use style::ERROR_COUNTER_LIMIT;
 
+/// Buckets of cycles a plotted series keeps at most ([`crate::thinning`]):
+/// thinned, between 2048 and 4096, two or more per pixel column of a
+/// figure 1000 pixels wide, where each shows its extremes. `pmo run` thins
+/// its traces to the same.
+pub const PLOT_BUCKETS: usize = 4096;
+
 /// What was executed, if anything. `None` fields give plan-only plots.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RunTrace<'a> {
     /// Measured or simulated θ1..θ3 (rad) at the end of each cycle: entry `k`
-    /// belongs with `program.trajectory[k + 1]`.
+    /// belongs with `program.trajectory[k + 1]` (unless `cycles` says).
     pub actual_q: Option<&'a [[f64; 3]]>,
     /// The card's error counter per card axis (index = axis − 1) at the end of
     /// each cycle, pulses.
     pub following_error: Option<&'a [[i32; 3]]>,
+    /// A thinned trace's cycle of each entry ([`Traces::cycles`]).
+    pub cycles: Option<&'a [u64]>,
+    /// A thinned trace's executed joint rates ([`Traces::joint_rates`]).
+    pub joint_rates: Option<&'a [[[f64; 3]; 2]]>,
+}
+
+impl<'a> RunTrace<'a> {
+    /// The traces an execution recorded, whole or thinned.
+    pub fn of(traces: &'a Traces) -> Self {
+        RunTrace {
+            actual_q: Some(&traces.joint_angles),
+            following_error: Some(&traces.error),
+            cycles: Some(&traces.cycles)
+                .filter(|c| !c.is_empty())
+                .map(|c| &c[..]),
+            joint_rates: Some(&traces.joint_rates)
+                .filter(|r| !r.is_empty())
+                .map(|r| &r[..]),
+        }
+    }
 }
 
 /// Where and how to write the plots.

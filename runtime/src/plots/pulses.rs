@@ -45,23 +45,21 @@ where
     }
     let panels = area.split_evenly((data.axes.len(), 1));
     let x = style::time_axis(data.time_range(), 2.0 * data.period_s.max(1e-3));
-    let t_of = |k: usize| data.t.get(k).copied().unwrap_or(k as f64 * data.period_s);
     let max = f64::from(data.max_pulses);
     for (n, (&(axis, joint), panel)) in data.axes.iter().zip(&panels).enumerate() {
         // Each cycle's pulses hold from its start to its end: a step curve.
         let steps: Vec<(f64, f64)> = data
             .pulses
             .iter()
-            .enumerate()
-            .flat_map(|(k, p)| {
-                let v = f64::from(p[axis]);
-                [(t_of(k), v), (t_of(k + 1), v)]
+            .flat_map(|c| {
+                let v = f64::from(c.pulses[axis]);
+                [(c.span.0, v), (c.span.1, v)]
             })
             .collect();
         let peak = data
             .pulses
             .iter()
-            .map(|p| p[axis].unsigned_abs())
+            .map(|c| c.pulses[axis].unsigned_abs())
             .max()
             .unwrap_or(0);
         let near = max > 0.0 && f64::from(peak) >= NEAR_LIMIT * max;
@@ -114,8 +112,7 @@ where
         let curve = data
             .pulses
             .iter()
-            .enumerate()
-            .map(|(k, p)| (t_of(k), f64::from(p[axis])));
+            .map(|c| (c.span.0, f64::from(c.pulses[axis])));
         let corner = style::free_corner(curve.chain(labels), x, y);
         style::legend(&mut chart, &ctx.font, corner)?;
     }

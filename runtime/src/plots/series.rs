@@ -1,6 +1,7 @@
 //! The numbers the figures draw, derived once from the program and the trace.
 
-use super::{RunTrace, path_error};
+use super::{PLOT_BUCKETS, RunTrace, path_error};
+use crate::thinning::{Channels, Thinning};
 use pmo_stdlib::kinematics::Puma560;
 use pmo_stdlib::program::{AXES, CruisePeaks, ProfileKind, PulseProgram};
 use pmo_stdlib::robot::MotionLimits;
@@ -9,7 +10,7 @@ use pmo_stdlib::robot::MotionLimits;
 #[derive(Debug, Clone)]
 pub struct MoveSpan {
     pub profile: ProfileKind,
-    /// Trajectory samples of the move: `first..=last`.
+    /// The move's samples among the kept planned ones (`t`, `planned_wc`): `first..=last`.
     pub first: usize,
     pub last: usize,
     pub start_t: f64,
@@ -59,7 +60,8 @@ pub struct Series {
     pub period_s: f64,
     pub cycles: usize,
     pub max_pulses: u32,
-    /// Planned sample times, s (cycle 0 and the end of every cycle).
+    /// Planned sample times, s (cycle 0 and the end of every cycle, or those
+    /// kept of a long program).
     pub t: Vec<f64>,
     /// Planned θ1..θ3, degrees, at `t`.
     pub planned_deg: Vec<[f64; 3]>,
@@ -82,8 +84,8 @@ pub struct Series {
     pub moving_joints: Vec<usize>,
     /// Card axes in use (0-based), in card-axis order, and the joint each drives (1-based).
     pub axes: Vec<(usize, u8)>,
-    /// Pulses per cycle per card axis (index = axis − 1).
-    pub pulses: Vec<[i32; AXES]>,
+    /// Pulses per cycle per card axis (index = axis − 1), with each cycle's span.
+    pub pulses: Vec<CyclePulses>,
     /// Error counter per card axis per cycle, with the cycle-end times.
     pub following_error: Option<Vec<(f64, [i32; AXES])>>,
     pub moves: Vec<MoveSpan>,
@@ -99,6 +101,8 @@ const STILL_RAD: f64 = 1e-9;
 impl Series {
     /// The figures' numbers; the wrist centre from the kinematics the program
     /// was planned with (its `dh` overrides), else the paper's Table 1.
+    /// Every per-cycle series goes through [`Thinning`] as it is derived:
+    /// short programs keep every DDA instant, long ones a bounded few.
     pub fn new(program: &PulseProgram, trace: &RunTrace) -> Self {
         let default_robot = Puma560::default();
         let kinematics = program
@@ -107,34 +111,74 @@ impl Series {
             .as_ref()
             .map_or(&default_robot, |r| &r.kinematics);
         let period_s = program.header.period_s;
-        let pulses: Vec<[i32; AXES]> = program.pulses().collect();
-        let cycles = pulses.len();
+        let cycles = usize::try_from(program.cycles()).unwrap_or(usize::MAX);
         let traj = &program.trajectory;
         // The time of the end of cycle k (1-based), from the plan when it has it.
         let cycle_end = |k: usize| traj.get(k).map_or(k as f64 * period_s, |s| s.t);
 
-        let t: Vec<f64> = traj.iter().map(|s| s.t).collect();
-        let planned_deg: Vec<[f64; 3]> = traj.iter().map(|s| s.q.map(f64::to_degrees)).collect();
-        let planned_wc: Vec<[f64; 3]> = traj.iter().map(|s| wc_mm(kinematics, &s.q)).collect();
+        let mut planned = Thinning::<PlannedPoint, 6>::new(PLOT_BUCKETS);
+        for (k, s) in traj.iter().enumerate() {
+            let point = PlannedPoint {
+                t: s.t,
+                deg: s.q.map(f64::to_degrees),
+                wc: wc_mm(kinematics, &s.q),
+            };
+            planned.push(k as u64, point);
+        }
+        let planned = planned.kept();
+        let t: Vec<f64> = planned.iter().map(|(_, p)| p.t).collect();
+        let planned_deg: Vec<[f64; 3]> = planned.iter().map(|(_, p)| p.deg).collect();
+        let planned_wc: Vec<[f64; 3]> = planned.iter().map(|(_, p)| p.wc).collect();
+        // Where trajectory sample k landed among the kept ones.
+        let kept_at = |k: usize| planned.partition_point(|(i, _)| *i < k as u64);
 
-        let actual_rad: Option<Vec<(f64, [f64; 3])>> = trace.actual_q.map(|q| {
+        let mut pulses = Thinning::<CyclePulses, 3>::new(PLOT_BUCKETS);
+        for (k, p) in program.pulses().enumerate() {
+            let span = (cycle_end(k), cycle_end(k + 1));
+            pulses.push(k as u64, CyclePulses { span, pulses: p });
+        }
+        let pulses: Vec<CyclePulses> = pulses.kept().into_iter().map(|(_, c)| c).collect();
+
+        // Trace sample i ends cycle `cycle(i)`: trajectory sample cycle(i) + 1.
+        let traced = |i: usize| {
+            trace
+                .cycles
+                .and_then(|c| c.get(i))
+                .map_or(i, |&c| c as usize)
+                + 1
+        };
+        let actual_rad: Option<Vec<(usize, f64, [f64; 3])>> = trace.actual_q.map(|q| {
             traj.first()
-                .map(|s| (s.t, s.q))
+                .map(|s| (0, s.t, s.q))
                 .into_iter()
-                .chain(q.iter().enumerate().map(|(k, q)| (cycle_end(k + 1), *q)))
+                .chain(q.iter().enumerate().map(|(i, q)| {
+                    let k = traced(i);
+                    (k, cycle_end(k), *q)
+                }))
                 .collect()
         });
         let actual_wc: Option<Vec<[f64; 3]>> = actual_rad
             .as_ref()
-            .map(|a| a.iter().map(|(_, q)| wc_mm(kinematics, q)).collect());
+            .map(|a| a.iter().map(|(_, _, q)| wc_mm(kinematics, q)).collect());
         let planned_rates = JointRates::of(traj.iter().map(|s| (s.t, s.q)));
-        let executed_rates = actual_rad
-            .as_ref()
-            .map(|a| JointRates::of(a.iter().copied()));
+        let executed_rates = match (trace.joint_rates, &actual_rad) {
+            (Some(rates), Some(_)) if !rates.is_empty() => Some(JointRates {
+                velocity: (0..rates.len())
+                    .map(|i| (cycle_end(traced(i)), rates[i][0]))
+                    .collect(),
+                acceleration: (0..rates.len())
+                    .map(|i| (cycle_end(traced(i)), rates[i][1]))
+                    .collect(),
+            }),
+            (_, Some(a)) => Some(JointRates::of(a.iter().map(|&(_, t, q)| (t, q)))),
+            (_, None) => None,
+        };
         let path_error = actual_rad.as_ref().zip(actual_wc.as_ref()).map(|(a, wc)| {
+            let planned_wc = |k: usize| wc_mm(kinematics, &traj[k].q);
+            let executed = a.iter().zip(wc).map(|((k, _, _), wc)| (*k, *wc));
             a.iter()
-                .zip(path_error::along(&planned_wc, wc))
-                .map(|((t, _), (off_path, behind))| PathErrorSample {
+                .zip(path_error::along(planned_wc, traj.len(), executed))
+                .map(|((_, t, _), (off_path, behind))| PathErrorSample {
                     t: *t,
                     off_path,
                     behind,
@@ -143,14 +187,14 @@ impl Series {
         });
         let actual = actual_rad.as_ref().map(|a| {
             a.iter()
-                .map(|(t, q)| (*t, q.map(f64::to_degrees)))
+                .map(|(_, t, q)| (*t, q.map(f64::to_degrees)))
                 .collect()
         });
 
         let moving_joints = (0..3)
             .filter(|&j| {
-                let planned = traj.iter().map(|s| s.q[j]);
-                let executed = actual_rad.iter().flatten().map(|(_, q)| q[j]);
+                let planned = planned_deg.iter().map(|q| q[j].to_radians());
+                let executed = actual_rad.iter().flatten().map(|(_, _, q)| q[j]);
                 spread(planned.chain(executed)) > STILL_RAD
             })
             .collect();
@@ -164,7 +208,7 @@ impl Series {
             .collect();
         if axes.is_empty() {
             axes = (0..AXES)
-                .filter(|&a| pulses.iter().any(|p| p[a] != 0))
+                .filter(|&a| pulses.iter().any(|p| p.pulses[a] != 0))
                 .map(|a| (a, 0))
                 .collect();
         }
@@ -172,20 +216,23 @@ impl Series {
         let following_error = trace.following_error.map(|e| {
             e.iter()
                 .enumerate()
-                .map(|(k, e)| (cycle_end(k + 1), *e))
+                .map(|(i, e)| (cycle_end(traced(i)), *e))
                 .collect()
         });
 
         let moves = program
             .moves
             .iter()
-            .map(|m| MoveSpan {
-                profile: m.profile,
-                first: m.start_cycle as usize,
-                last: (m.start_cycle + m.cycles) as usize,
-                start_t: cycle_end(m.start_cycle as usize),
-                end_t: cycle_end((m.start_cycle + m.cycles) as usize),
-                cruise_peaks: m.cruise_peaks,
+            .map(|m| {
+                let (first, last) = (m.start_cycle as usize, (m.start_cycle + m.cycles) as usize);
+                MoveSpan {
+                    profile: m.profile,
+                    first: kept_at(first),
+                    last: kept_at(last),
+                    start_t: cycle_end(first),
+                    end_t: cycle_end(last),
+                    cruise_peaks: m.cruise_peaks,
+                }
             })
             .collect();
 
@@ -259,9 +306,9 @@ impl Series {
 
 impl JointRates {
     /// Differences over the samples' own time steps (uniform on a DDA clock,
-    /// where θ̈ is the usual (θ₊ − 2θ + θ₋)/T²).
+    /// where θ̈ is the usual (θ₊ − 2θ + θ₋)/T²), taken over consecutive
+    /// samples as they come and thinned only then.
     fn of(samples: impl Iterator<Item = (f64, [f64; 3])>) -> Self {
-        let samples: Vec<(f64, [f64; 3])> = samples.collect();
         let slope = |(ta, qa): (f64, [f64; 3]), (tb, qb): (f64, [f64; 3])| {
             let dt = tb - ta;
             (dt > 0.0).then(|| {
@@ -271,23 +318,79 @@ impl JointRates {
                 )
             })
         };
-        let velocity = samples
-            .windows(2)
-            .filter_map(|w| slope(w[0], w[1]))
-            .collect();
-        let acceleration = samples
-            .windows(3)
-            .filter_map(|w| {
-                let (ta, va) = slope(w[0], w[1])?;
-                let (tb, vb) = slope(w[1], w[2])?;
-                let dt = tb - ta;
-                Some((w[1].0, std::array::from_fn(|j| (vb[j] - va[j]) / dt)))
-            })
-            .collect();
-        JointRates {
-            velocity,
-            acceleration,
+        let mut velocity = Thinning::<Timed, 3>::new(PLOT_BUCKETS);
+        let mut acceleration = Thinning::<Timed, 3>::new(PLOT_BUCKETS);
+        let (mut before, mut last): (Option<(f64, [f64; 3])>, Option<(f64, [f64; 3])>) =
+            (None, None);
+        for (k, s) in samples.enumerate() {
+            if let Some(l) = last {
+                if let Some(v) = slope(l, s) {
+                    velocity.push(k as u64, Timed(v));
+                }
+                let second = before.and_then(|b| {
+                    let (ta, va) = slope(b, l)?;
+                    let (tb, vb) = slope(l, s)?;
+                    let dt = tb - ta;
+                    Some((l.0, std::array::from_fn(|j| (vb[j] - va[j]) / dt)))
+                });
+                if let Some(a) = second {
+                    acceleration.push(k as u64, Timed(a));
+                }
+            }
+            (before, last) = (last, Some(s));
         }
+        let times = |t: Thinning<Timed, 3>| t.kept().into_iter().map(|(_, s)| s.0).collect();
+        JointRates {
+            velocity: times(velocity),
+            acceleration: times(acceleration),
+        }
+    }
+}
+
+/// A planned DDA instant: its time, angles (deg) and wrist centre (mm).
+#[derive(Debug, Clone, Copy)]
+struct PlannedPoint {
+    t: f64,
+    deg: [f64; 3],
+    wc: [f64; 3],
+}
+
+impl Channels<6> for PlannedPoint {
+    fn channel(&self, c: usize) -> f64 {
+        if c < 3 { self.deg[c] } else { self.wc[c - 3] }
+    }
+}
+
+/// One DDA cycle's pulses per card axis and its start and end times, s.
+#[derive(Debug, Clone, Copy)]
+pub struct CyclePulses {
+    pub span: (f64, f64),
+    pub pulses: [i32; AXES],
+}
+
+impl Channels<3> for CyclePulses {
+    fn channel(&self, c: usize) -> f64 {
+        f64::from(self.pulses[c])
+    }
+}
+
+/// (λ mm, dλ/dt mm/s) at one DDA instant of a path move.
+#[derive(Debug, Clone, Copy)]
+struct SpeedPoint((f64, f64));
+
+impl Channels<1> for SpeedPoint {
+    fn channel(&self, _: usize) -> f64 {
+        self.0.1
+    }
+}
+
+/// A time and three values at it.
+#[derive(Debug, Clone, Copy)]
+struct Timed((f64, [f64; 3]));
+
+impl Channels<3> for Timed {
+    fn channel(&self, c: usize) -> f64 {
+        self.0.1[c]
     }
 }
 
@@ -325,7 +428,7 @@ fn speed_curves(program: &PulseProgram) -> Vec<SpeedCurve> {
         }
         let first = m.start_cycle as usize;
         let last = ((m.start_cycle + m.cycles) as usize).min(traj.len().saturating_sub(1));
-        let mut points = Vec::new();
+        let mut points = Thinning::<SpeedPoint, 1>::new(PLOT_BUCKETS);
         for k in first + 1..=last {
             let (a, b) = (&traj[k - 1], &traj[k]);
             // The move's first sample ends the move before it; there the
@@ -344,10 +447,11 @@ fn speed_curves(program: &PulseProgram) -> Vec<SpeedCurve> {
             if dt > 0.0 && lb >= la {
                 let v = (lb - la) / dt;
                 if v.is_finite() {
-                    points.push((0.5 * (la + lb) * 1e3, v * 1e3));
+                    points.push(k as u64, SpeedPoint((0.5 * (la + lb) * 1e3, v * 1e3)));
                 }
             }
         }
+        let points: Vec<(f64, f64)> = points.kept().into_iter().map(|(_, p)| p.0).collect();
         if !points.is_empty() {
             curves.push(SpeedCurve {
                 index: index + 1,

@@ -1,0 +1,198 @@
+//! Per-cycle records of bounded size, thinned as they are recorded: a run of
+//! 10⁷ DDA cycles cannot keep every cycle's sample for its plots, and a
+//! figure 1000 pixels wide could not show them anyway.
+//!
+//! Samples fall into buckets of consecutive cycles. A bucket keeps its first
+//! and last sample and, per channel (an axis's error counter, a joint's
+//! angle…), the sample with the lowest and the one with the highest value:
+//! a single-cycle peak survives any thinning, and a curve drawn through the
+//! kept samples in order joins its neighbours where it did. Buckets start
+//! one cycle wide; when there are [`Thinning::new`]'s `buckets` of them,
+//! neighbours merge pairwise and new buckets are twice as wide. Memory is
+//! bounded by the bucket count whatever the number of cycles, and a record
+//! shorter than the bucket count keeps every sample.
+
+/// A sample with `C` values to keep the extremes of.
+pub trait Channels<const C: usize>: Copy {
+    /// Value of channel `c`; NaN is never an extreme.
+    fn channel(&self, c: usize) -> f64;
+}
+
+/// One kept sample and the index (cycle) it was recorded at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Kept<S> {
+    index: u64,
+    sample: S,
+}
+
+/// The samples a bucket of consecutive indices keeps.
+#[derive(Debug, Clone)]
+struct Bucket<S, const C: usize> {
+    first: Kept<S>,
+    last: Kept<S>,
+    lowest: [Kept<S>; C],
+    highest: [Kept<S>; C],
+    /// Samples recorded into it.
+    count: u64,
+}
+
+impl<S: Channels<C>, const C: usize> Bucket<S, C> {
+    fn new(k: Kept<S>) -> Self {
+        Bucket {
+            first: k,
+            last: k,
+            lowest: [k; C],
+            highest: [k; C],
+            count: 1,
+        }
+    }
+
+    /// Takes in a later sample, or the extremes of a later bucket.
+    fn absorb(&mut self, later: &Bucket<S, C>) {
+        for c in 0..C {
+            if later.lowest[c].sample.channel(c) < self.lowest[c].sample.channel(c) {
+                self.lowest[c] = later.lowest[c];
+            }
+            if later.highest[c].sample.channel(c) > self.highest[c].sample.channel(c) {
+                self.highest[c] = later.highest[c];
+            }
+        }
+        self.last = later.last;
+        self.count += later.count;
+    }
+
+    /// Its kept samples, in index order, each once.
+    fn emit(&self, out: &mut Vec<Kept<S>>) {
+        let mut kept: Vec<Kept<S>> = [self.first, self.last]
+            .into_iter()
+            .chain(self.lowest)
+            .chain(self.highest)
+            .collect();
+        kept.sort_by_key(|k| k.index);
+        kept.dedup_by_key(|k| k.index);
+        out.extend(kept);
+    }
+}
+
+/// A bounded record of samples indexed by cycle, in increasing index order.
+#[derive(Debug, Clone)]
+pub struct Thinning<S, const C: usize> {
+    /// Closed buckets, in index order.
+    closed: Vec<Bucket<S, C>>,
+    /// The bucket being filled.
+    open: Option<Bucket<S, C>>,
+    /// Samples per bucket: doubles when `closed` is full.
+    width: u64,
+    buckets: usize,
+}
+
+impl<S: Channels<C>, const C: usize> Thinning<S, C> {
+    /// A record of at most about `buckets` buckets (at least 2).
+    pub fn new(buckets: usize) -> Self {
+        Thinning {
+            closed: Vec::new(),
+            open: None,
+            width: 1,
+            buckets: buckets.max(2),
+        }
+    }
+
+    /// Records `sample` at `index` (after every index recorded before).
+    pub fn push(&mut self, index: u64, sample: S) {
+        let one = Bucket::new(Kept { index, sample });
+        match &mut self.open {
+            Some(b) => b.absorb(&one),
+            None => self.open = Some(one),
+        }
+        if self.open.as_ref().is_some_and(|b| b.count >= self.width) {
+            self.closed.extend(self.open.take());
+            if self.closed.len() >= self.buckets {
+                self.merge_pairs();
+            }
+        }
+    }
+
+    /// Halves the buckets: each absorbs its right neighbour.
+    fn merge_pairs(&mut self) {
+        let mut merged = Vec::with_capacity(self.buckets);
+        let mut pairs = std::mem::take(&mut self.closed).into_iter();
+        while let Some(mut left) = pairs.next() {
+            if let Some(right) = pairs.next() {
+                left.absorb(&right);
+            }
+            merged.push(left);
+        }
+        self.closed = merged;
+        self.width *= 2;
+    }
+
+    /// Whether samples were dropped.
+    pub fn is_thinned(&self) -> bool {
+        self.width > 1
+    }
+
+    /// The kept samples with their indices, in index order.
+    pub fn kept(&self) -> Vec<(u64, S)> {
+        let mut out = Vec::new();
+        for b in self.closed.iter().chain(&self.open) {
+            b.emit(&mut out);
+        }
+        out.into_iter().map(|k| (k.index, k.sample)).collect()
+    }
+}
+
+impl<const C: usize> Channels<C> for [f64; C] {
+    fn channel(&self, c: usize) -> f64 {
+        self[c]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_short_record_keeps_every_sample() {
+        let mut t = Thinning::<[f64; 1], 1>::new(100);
+        for k in 0..99 {
+            t.push(k, [k as f64]);
+        }
+        assert!(!t.is_thinned());
+        let kept = t.kept();
+        assert_eq!(kept.len(), 99);
+        assert!(kept.iter().enumerate().all(|(i, (k, _))| *k == i as u64));
+    }
+
+    #[test]
+    fn ten_million_samples_keep_a_bounded_few_and_every_extreme() {
+        let mut t = Thinning::<[f64; 2], 2>::new(1024);
+        let n = 10_000_000u64;
+        let (up, down) = (7_654_321, 1_234_567);
+        for k in 0..n {
+            let wave = (k as f64 * 1e-4).sin();
+            let a = if k == up { 50.0 } else { wave };
+            let b = if k == down { -50.0 } else { -wave };
+            t.push(k, [a, b]);
+        }
+        assert!(t.is_thinned());
+        let kept = t.kept();
+        assert!(kept.len() <= 6 * 1024, "{}", kept.len());
+        assert!(kept.contains(&(up, [50.0, -(up as f64 * 1e-4).sin()])));
+        assert!(kept.iter().any(|&(k, s)| k == down && s[1] == -50.0));
+        assert_eq!(kept.first().map(|k| k.0), Some(0));
+        assert_eq!(kept.last().map(|k| k.0), Some(n - 1));
+        assert!(kept.windows(2).all(|w| w[0].0 < w[1].0));
+        // The troughs and crests of the wave, not only the spikes.
+        let lowest = kept.iter().map(|k| k.1[0]).fold(f64::INFINITY, f64::min);
+        assert!(lowest < -0.9999, "{lowest}");
+    }
+
+    #[test]
+    fn nan_is_never_kept_as_an_extreme() {
+        let mut t = Thinning::<[f64; 1], 1>::new(2);
+        for k in 0..64 {
+            t.push(k, [if k == 10 { f64::NAN } else { 1.0 }]);
+        }
+        assert!(t.kept().iter().all(|(k, _)| *k != 10));
+    }
+}
