@@ -69,13 +69,18 @@ pub fn run(
     }
 }
 
+/// Writes the program in `flags.format`. Through a buffer of its own: the
+/// serialisers make a write per token, each a call through `w`'s vtable
+/// otherwise (the buffer hands its 64 KiB on in one write).
 fn write_program(w: &mut dyn Write, program: &PulseProgram, flags: CompileFlags) -> io::Result<()> {
+    let mut w = io::BufWriter::with_capacity(1 << 16, w);
     match flags.format {
         Format::Json => {
-            write_program_json(&mut *w, program, flags.trajectory)?;
-            w.write_all(b"\n")
+            write_program_json(&mut w, program, flags.trajectory)?;
+            w.write_all(b"\n")?;
         }
-        Format::Csv => program.write_csv(w),
-        Format::Binary => program.write_binary(w, flags.trajectory),
+        Format::Csv => program.write_csv(&mut w)?,
+        Format::Binary => program.write_binary(&mut w, flags.trajectory)?,
     }
+    w.flush()
 }

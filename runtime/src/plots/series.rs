@@ -320,8 +320,8 @@ impl JointRates {
         };
         let mut velocity = Thinning::<Timed, 3>::new(PLOT_BUCKETS);
         let mut acceleration = Thinning::<Timed, 3>::new(PLOT_BUCKETS);
-        let (mut before, mut last): (Option<(f64, [f64; 3])>, Option<(f64, [f64; 3])>) =
-            (None, None);
+        let mut before: Option<(f64, [f64; 3])> = None;
+        let mut last: Option<(f64, [f64; 3])> = None;
         for (k, s) in samples.enumerate() {
             if let Some(l) = last {
                 if let Some(v) = slope(l, s) {
