@@ -141,6 +141,81 @@ impl<S: Channels<C>, const C: usize> Thinning<S, C> {
     }
 }
 
+/// Buckets a segment keeps at least: a move of a few seconds in a run of
+/// hours still shows its shape (a goto's arc in the path figure).
+pub const SEGMENT_BUCKETS: usize = 64;
+
+/// A record cut into segments (the moves), each thinned on its own with its
+/// share of the buckets by length, at least [`SEGMENT_BUCKETS`]: buckets
+/// never straddle two moves, so a short move is not merged away into a long
+/// one's buckets. Memory is bounded by the total buckets plus
+/// [`SEGMENT_BUCKETS`] per segment, whatever the number of samples.
+#[derive(Debug, Clone)]
+pub struct Segmented<S, const C: usize> {
+    /// Segments still to come: (first index, buckets), in index order.
+    next: std::collections::VecDeque<(u64, usize)>,
+    current: Thinning<S, C>,
+    done: Vec<(u64, S)>,
+    thinned: bool,
+}
+
+impl<S: Channels<C>, const C: usize> Segmented<S, C> {
+    /// Segments starting at the indices `starts` (increasing), over `total`
+    /// indices, sharing `buckets`.
+    pub fn new(starts: &[u64], total: u64, buckets: usize) -> Self {
+        let total = total.max(1) as f64;
+        let mut next: std::collections::VecDeque<(u64, usize)> = starts
+            .iter()
+            .enumerate()
+            .map(|(i, &start)| {
+                let end = starts.get(i + 1).map_or(total as u64, |&e| e);
+                let share = (buckets as f64 * end.saturating_sub(start) as f64 / total).ceil();
+                (start, (share as usize).max(SEGMENT_BUCKETS))
+            })
+            .collect();
+        // Before the first segment, or without any: a segment of its own.
+        let first = match next.front() {
+            Some(&(0, b)) => {
+                next.pop_front();
+                b
+            }
+            Some(_) => SEGMENT_BUCKETS,
+            None => buckets,
+        };
+        Segmented {
+            next,
+            current: Thinning::new(first),
+            done: Vec::new(),
+            thinned: false,
+        }
+    }
+
+    /// Records `sample` at `index` (after every index recorded before).
+    pub fn push(&mut self, index: u64, sample: S) {
+        while let Some(&(start, buckets)) = self.next.front()
+            && index >= start
+        {
+            self.next.pop_front();
+            let finished = std::mem::replace(&mut self.current, Thinning::new(buckets));
+            self.thinned |= finished.is_thinned();
+            self.done.extend(finished.kept());
+        }
+        self.current.push(index, sample);
+    }
+
+    /// Whether samples were dropped.
+    pub fn is_thinned(&self) -> bool {
+        self.thinned || self.current.is_thinned()
+    }
+
+    /// The kept samples with their indices, in index order.
+    pub fn kept(&self) -> Vec<(u64, S)> {
+        let mut out = self.done.clone();
+        out.extend(self.current.kept());
+        out
+    }
+}
+
 impl<const C: usize> Channels<C> for [f64; C] {
     fn channel(&self, c: usize) -> f64 {
         self[c]
@@ -185,6 +260,28 @@ mod tests {
         // The troughs and crests of the wave, not only the spikes.
         let lowest = kept.iter().map(|k| k.1[0]).fold(f64::INFINITY, f64::min);
         assert!(lowest < -0.9999, "{lowest}");
+    }
+
+    #[test]
+    fn a_short_segment_keeps_its_samples_beside_a_long_one() {
+        // 100 samples, then 10⁶, then 100: the short ones are kept whole.
+        let starts = [0, 100, 1_000_100];
+        let n = 1_000_200;
+        let mut t = Segmented::<[f64; 1], 1>::new(&starts, n, 1024);
+        for k in 0..n {
+            t.push(k, [(k as f64 * 1e-3).sin()]);
+        }
+        assert!(t.is_thinned());
+        let kept = t.kept();
+        assert!(
+            kept.len() <= 4 * (1024 + 3 * SEGMENT_BUCKETS),
+            "{}",
+            kept.len()
+        );
+        for short in [0..100, 1_000_100..n] {
+            assert_eq!(kept.iter().filter(|(k, _)| short.contains(k)).count(), 100);
+        }
+        assert!(kept.windows(2).all(|w| w[0].0 < w[1].0));
     }
 
     #[test]

@@ -184,7 +184,13 @@ impl<C: Card> Executor<C> {
             .collect();
         let mut run = Run {
             stats: Stats::default(),
-            traces: TraceRecorder::new(options.record_traces, options.trace_buckets),
+            traces: TraceRecorder::new(
+                options.record_traces,
+                options.trace_buckets,
+                program,
+                &range,
+                options.settle_cycles,
+            ),
             lateness: Lateness {
                 min_margin_s: f64::INFINITY,
                 ..Lateness::default()

@@ -5,7 +5,8 @@
 //! differences of kept samples, cycles apart, would not be rates.
 
 use super::Traces;
-use crate::thinning::{Channels, Thinning};
+use crate::thinning::{Channels, Segmented};
+use pmo_stdlib::program::PulseProgram;
 
 /// One cycle's record: error counters, executed angles (NaN when the card
 /// cannot report them), and the angles' backward differences over the
@@ -34,7 +35,7 @@ pub(crate) enum TraceRecorder {
     Off,
     Every(Traces),
     Thinned {
-        thinning: Box<Thinning<Sample, 12>>,
+        thinning: Box<Segmented<Sample, 12>>,
         /// The previous cycle's record, for the differences.
         previous: Option<Sample>,
         /// Cycles recorded.
@@ -45,13 +46,25 @@ pub(crate) enum TraceRecorder {
 }
 
 impl TraceRecorder {
-    /// Off, every cycle, or thinned to about `buckets` buckets of cycles.
-    pub fn new(record: bool, buckets: Option<usize>) -> Self {
+    /// Off, every cycle, or thinned to about `buckets` buckets of cycles,
+    /// shared by the moves of `program` that start in `cycles` (the run's
+    /// program cycles; settling follows them).
+    pub fn new(
+        record: bool,
+        buckets: Option<usize>,
+        program: &PulseProgram,
+        cycles: &std::ops::Range<u64>,
+        settle: u32,
+    ) -> Self {
         match (record, buckets) {
             (false, _) => TraceRecorder::Off,
             (true, None) => TraceRecorder::Every(Traces::default()),
             (true, Some(n)) => TraceRecorder::Thinned {
-                thinning: Box::new(Thinning::new(n)),
+                thinning: Box::new(Segmented::new(
+                    &move_starts(program, cycles),
+                    cycles.end.saturating_sub(cycles.start) + u64::from(settle),
+                    n,
+                )),
                 previous: None,
                 cycle: 0,
                 angles: false,
@@ -112,4 +125,14 @@ impl TraceRecorder {
             }
         }
     }
+}
+
+/// The run's cycle (0 = its first) at which each move starting in `cycles` starts.
+fn move_starts(program: &PulseProgram, cycles: &std::ops::Range<u64>) -> Vec<u64> {
+    program
+        .moves
+        .iter()
+        .filter(|m| cycles.contains(&m.start_cycle))
+        .map(|m| m.start_cycle - cycles.start)
+        .collect()
 }

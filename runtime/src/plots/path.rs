@@ -147,9 +147,14 @@ where
     }
     for (n, segment) in path_moves.iter().enumerate() {
         let thinned = thin::for_view(&chart, segment);
+        let width = if data.thinned {
+            1
+        } else {
+            style::LINE_WIDTH + 1
+        };
         let drawn = chart.draw_series(LineSeries::new(
             thinned.points().iter().copied(),
-            style::PLANNED.stroke_width(style::LINE_WIDTH + 1),
+            style::PLANNED.stroke_width(width),
         ))?;
         if n == 0 {
             drawn

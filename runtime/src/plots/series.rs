@@ -1,7 +1,7 @@
 //! The numbers the figures draw, derived once from the program and the trace.
 
 use super::{PLOT_BUCKETS, RunTrace, path_error};
-use crate::thinning::{Channels, Thinning};
+use crate::thinning::{Channels, Segmented, Thinning};
 use pmo_stdlib::kinematics::Puma560;
 use pmo_stdlib::program::{AXES, CruisePeaks, ProfileKind, PulseProgram};
 use pmo_stdlib::robot::MotionLimits;
@@ -93,6 +93,10 @@ pub struct Series {
     /// The programmed path of every move that blends its corners, mm
     /// (x, y, z): the corners as written, under the blended plan.
     pub programmed: Vec<Vec<[f64; 3]>>,
+    /// The planned samples were thinned: a curve through them turns back
+    /// between each bucket's extremes, where a wide bitmap stroke's mitred
+    /// joins spike out (see [`super::thin::Thinned::line_width`]).
+    pub thinned: bool,
 }
 
 /// Angles that differ by less than this (rad) count as not moving.
@@ -116,7 +120,9 @@ impl Series {
         // The time of the end of cycle k (1-based), from the plan when it has it.
         let cycle_end = |k: usize| traj.get(k).map_or(k as f64 * period_s, |s| s.t);
 
-        let mut planned = Thinning::<PlannedPoint, 6>::new(PLOT_BUCKETS);
+        let starts: Vec<u64> = program.moves.iter().map(|m| m.start_cycle).collect();
+        let mut planned =
+            Segmented::<PlannedPoint, 6>::new(&starts, traj.len() as u64, PLOT_BUCKETS);
         for (k, s) in traj.iter().enumerate() {
             let point = PlannedPoint {
                 t: s.t,
@@ -125,6 +131,7 @@ impl Series {
             };
             planned.push(k as u64, point);
         }
+        let thinned = planned.is_thinned();
         let planned = planned.kept();
         let t: Vec<f64> = planned.iter().map(|(_, p)| p.t).collect();
         let planned_deg: Vec<[f64; 3]> = planned.iter().map(|(_, p)| p.deg).collect();
@@ -265,6 +272,7 @@ impl Series {
             moves,
             speed,
             programmed,
+            thinned,
         }
     }
 
