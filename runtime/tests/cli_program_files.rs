@@ -42,6 +42,16 @@ fn compile_to(cwd: &Path, script: &Path, out: &str, extra: &[&str]) -> PathBuf {
     cwd.join(out)
 }
 
+/// The program of `script`, compiled in this process as `pmo compile` does.
+fn compiled(script: &Path) -> PulseProgram {
+    let source = std::fs::read_to_string(script).unwrap();
+    let options = CompileOptions {
+        source_hash: Some(pmo_runtime::compile::source_hash(&source)),
+        ..CompileOptions::default()
+    };
+    compile(&source, &options).unwrap().program
+}
+
 /// What `pmo compile` wrote before it streamed: one pretty string of the
 /// summary and the program, built in memory.
 fn in_memory(p: &PulseProgram, with_trajectory: bool) -> String {
@@ -76,12 +86,7 @@ fn read_binary(file: &Path) -> PulseProgram {
 fn the_streamed_json_is_the_in_memory_document_on_every_example() {
     let d = dir("streamed");
     for script in examples() {
-        let source = std::fs::read_to_string(&script).unwrap();
-        let options = CompileOptions {
-            source_hash: Some(pmo_runtime::compile::source_hash(&source)),
-            ..CompileOptions::default()
-        };
-        let program = compile(&source, &options).unwrap().program;
+        let program = compiled(&script);
         let file = compile_to(&d, &script, "full.json", &["--trajectory"]);
         let streamed = std::fs::read_to_string(&file).unwrap();
         assert!(
@@ -157,6 +162,10 @@ fn a_program_file_runs_as_its_script_does() {
         );
         assert_eq!(run["execution"]["outcome"], "completed");
     }
+    // A bare program, as `PulseProgram::to_json` and the REPL's `:program FILE` write it.
+    let bare = d.join("bare.json");
+    std::fs::write(&bare, compiled(&script).to_json()).unwrap();
+    assert_eq!(run_json(&d, &bare)["summary"], from_script["summary"]);
     // The plots of a program without its trajectory are drawn from the
     // angles its pulses command (no path-speed figure: λ is not in them).
     let bin = d.join("p.bin");

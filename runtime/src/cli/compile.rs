@@ -4,7 +4,7 @@
 //! file renamed over OUT once complete ([`files::write_atomically`]), never
 //! onto the script itself, or through a buffer to standard output.
 
-use std::io::{self, Write};
+use std::io::{self, IsTerminal, Write};
 use std::path::Path;
 
 use super::{EXIT_USAGE, Format, Output, compile_file, files};
@@ -35,6 +35,16 @@ pub fn run(
             "error: {} is the script itself; choose another output file\n",
             o.display()
         ));
+        return EXIT_USAGE;
+    }
+    if output.is_none()
+        && flags.format == Format::Binary
+        && out.direct
+        && io::stdout().is_terminal()
+    {
+        out.stderr.push_str(
+            "error: a binary program is not for a terminal; use -o FILE or redirect it\n",
+        );
         return EXIT_USAGE;
     }
     let (_, c) = match compile_file(path, limits, out) {
