@@ -169,5 +169,5 @@ pub fn write_program_json(
         summary: Summary::of(p),
         program: p.stored(with_trajectory),
     };
-    serde_json::to_writer_pretty(w, &out).map_err(std::io::Error::from)
+    pmo_stdlib::program::write_pretty_json(w, &out)
 }

@@ -13,9 +13,11 @@ use std::io::{self, Write};
 
 mod binary;
 mod from_pulses;
+mod pretty;
 mod stored;
 
 pub use binary::{BINARY_MAGIC, BinaryError};
+pub use pretty::to_writer_pretty as write_pretty_json;
 pub use stored::StoredError;
 
 /// Number of axes of the card (the PCL-832 has three).
@@ -469,7 +471,7 @@ impl PulseProgram {
     /// Streams the program as pretty JSON into `w` (buffered by the caller),
     /// the trajectory only `with_trajectory`.
     pub fn write_json(&self, w: impl Write, with_trajectory: bool) -> io::Result<()> {
-        serde_json::to_writer_pretty(w, &self.written(with_trajectory)).map_err(io::Error::from)
+        write_pretty_json(w, &self.written(with_trajectory))
     }
 
     /// The stored form, to embed in a larger JSON document (as `pmo compile`
