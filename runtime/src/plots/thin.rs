@@ -5,7 +5,9 @@
 //! the highest and the last sample, so a single-cycle peak stays visible and
 //! the curve still joins its neighbours where it did. The wrist-centre path
 //! is not a function of x: [`for_view`] drops the samples closer than half a
-//! pixel to the last one kept instead.
+//! pixel to the last one kept instead. The series of a long run arrive
+//! already thinned as they were recorded ([`crate::thinning`], bounded
+//! memory); this is the figure's own bound on what it draws.
 
 use super::style::{Chart, LINE_WIDTH};
 use plotters::prelude::DrawingBackend;
