@@ -1,18 +1,30 @@
-//! `pmo compile FILE [-o OUT] [--format json|csv]`.
+//! `pmo compile FILE [-o OUT] [--format json|csv|binary] [--trajectory]`.
 //!
-//! The output is written atomically ([`files::write_atomically`]) and never
-//! onto the script itself.
+//! The output is streamed, never built whole in memory: into a temporary
+//! file renamed over OUT once complete ([`files::write_atomically`]), never
+//! onto the script itself, or through a buffer to standard output.
 
+use std::io::{self, IsTerminal, Write};
 use std::path::Path;
 
 use super::{EXIT_USAGE, Format, Output, compile_file, files};
-use crate::compile::program_json;
+use crate::compile::write_program_json;
 use crate::engine::Limits;
+use pmo_stdlib::program::PulseProgram;
+
+/// What `pmo compile` writes besides the program's pulses.
+#[derive(Debug, Clone, Copy)]
+pub struct CompileFlags {
+    pub format: Format,
+    /// Write the planned state of every cycle (JSON and binary; the CSV has
+    /// its angle columns always).
+    pub trajectory: bool,
+}
 
 pub fn run(
     path: &Path,
     output: Option<&Path>,
-    format: Format,
+    flags: CompileFlags,
     limits: &Limits,
     out: &mut Output,
 ) -> i32 {
@@ -25,23 +37,38 @@ pub fn run(
         ));
         return EXIT_USAGE;
     }
+    if output.is_none()
+        && flags.format == Format::Binary
+        && out.direct
+        && io::stdout().is_terminal()
+    {
+        out.stderr.push_str(
+            "error: a binary program is not for a terminal; use -o FILE or redirect it\n",
+        );
+        return EXIT_USAGE;
+    }
     let (_, c) = match compile_file(path, limits, out) {
         Ok(c) => c,
         Err(code) => return code,
     };
-    let text = match format {
-        Format::Json => program_json(&c.program),
-        Format::Csv => c.program.to_csv(),
-    };
+    let mut program = c.program;
+    if !flags.trajectory && flags.format != Format::Csv {
+        // Not written: its memory (most of a long program's) goes now.
+        program.trajectory.truncate(1);
+        program.trajectory.shrink_to_fit();
+    }
+    let write = |w: &mut dyn Write| write_program(w, &program, flags);
     match output {
-        None => {
-            out.stdout.push_str(&text);
-            if !text.ends_with('\n') {
-                out.stdout.push('\n');
+        None => match out.stream_stdout(write) {
+            Ok(()) => 0,
+            Err(e) if e.kind() == io::ErrorKind::BrokenPipe => 0,
+            Err(e) => {
+                out.stderr
+                    .push_str(&format!("error: cannot write the standard output: {e}\n"));
+                EXIT_USAGE
             }
-            0
-        }
-        Some(o) => match files::write_atomically(o, text.as_bytes()) {
+        },
+        Some(o) => match files::write_atomically(o, write) {
             Ok(()) => 0,
             Err(e) => {
                 out.stderr
@@ -50,4 +77,20 @@ pub fn run(
             }
         },
     }
+}
+
+/// Writes the program in `flags.format`. Through a buffer of its own: the
+/// serialisers make a write per token, each a call through `w`'s vtable
+/// otherwise (the buffer hands its 64 KiB on in one write).
+fn write_program(w: &mut dyn Write, program: &PulseProgram, flags: CompileFlags) -> io::Result<()> {
+    let mut w = io::BufWriter::with_capacity(1 << 16, w);
+    match flags.format {
+        Format::Json => {
+            write_program_json(&mut w, program, flags.trajectory)?;
+            w.write_all(b"\n")?;
+        }
+        Format::Csv => program.write_csv(&mut w)?,
+        Format::Binary => program.write_binary(&mut w, flags.trajectory)?,
+    }
+    w.flush()
 }
