@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use pmo_runtime::card::{AxisStatus, Card, CardError, period_for_divisor};
-use pmo_runtime::driver::{NullPort, Pcl832, Pcl832Config};
+use pmo_runtime::driver::{Immediate, NullPort, Pcl832, Pcl832Config};
 use pmo_runtime::exec::{ExecOptions, execute, simulate};
 use pmo_runtime::sim::demo::{FIG3_START, fig3_header, trapezoid_program};
 use pmo_runtime::sim::{ArmKind, SimParams, SimpleArm};
@@ -134,7 +134,7 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("driver_on_null_port", |b| {
         b.iter(|| {
-            let mut card = Pcl832::new(NullPort, Pcl832Config::default());
+            let mut card = Pcl832::new(NullPort, Pcl832Config::default(), Immediate::default());
             execute(&mut card, black_box(&long), &opts).unwrap()
         })
     });

@@ -74,6 +74,18 @@ pub enum CardError {
         /// The DDA cycle it happened in, counted since the card's reset.
         cycle: u64,
     },
+    /// An interrupt came mid-cycle on a card without a status register: the error counter
+    /// overflow interrupt (the card reset itself; which axis cannot be read).
+    #[error(
+        "an interrupt {:.3} ms into DDA cycle {cycle}, before its end: the error counter overflow interrupt (the card reset itself)",
+        after_s * 1e3
+    )]
+    EarlyInterrupt {
+        /// The DDA cycle it came in, counted since the card's reset.
+        cycle: u64,
+        /// Time since the cycle's start, s.
+        after_s: f64,
+    },
     /// More pulses than the card can output in one cycle; nothing was written.
     #[error("axis {axis}: {pulses} pulses in one DDA cycle exceed the card maximum ±{max}")]
     PulsesOutOfRange {
@@ -169,6 +181,11 @@ pub trait Card {
     /// simulated time by one DDA period. An overflow interrupt during the cycle is returned as
     /// [`CardError::Overflow`].
     fn wait_cycle(&mut self) -> Result<u64, CardError>;
+    /// When and how the last [`Card::wait_cycle`] saw its boundary, for the real-time
+    /// report; `None` for a card without real time (the simulator).
+    fn last_boundary(&self) -> Option<crate::driver::Boundary> {
+        None
+    }
     /// Actual joint angles θ1–θ3 (radians, the paper's frames), when the card can know them
     /// (the simulator can; a real card cannot).
     fn joint_angles(&self) -> Option<[f64; 3]> {
@@ -208,6 +225,9 @@ impl<C: Card + ?Sized> Card for &mut C {
     }
     fn wait_cycle(&mut self) -> Result<u64, CardError> {
         (**self).wait_cycle()
+    }
+    fn last_boundary(&self) -> Option<crate::driver::Boundary> {
+        (**self).last_boundary()
     }
     fn joint_angles(&self) -> Option<[f64; 3]> {
         (**self).joint_angles()

@@ -9,7 +9,9 @@ use pmo_stdlib::program::PulseProgram;
 
 fn emulated(program: &PulseProgram) -> Pcl832<Pcl832Emulator> {
     let model = Pcl832Model::new(SimParams::default(), &program.header, FIG3_START);
-    Pcl832::new(Pcl832Emulator::new(0x240, model), Pcl832Config::emulated())
+    let emulator = Pcl832Emulator::new(0x240, model);
+    let cycles = emulator.stepped_cycles();
+    Pcl832::new(emulator, Pcl832Config::emulated(), cycles)
 }
 
 #[test]
@@ -26,7 +28,10 @@ fn driver_on_emulator_equals_simulator() {
     assert_eq!(direct.axes, via_ports.axes);
     assert!(via_ports.traces.joint_angles.is_empty());
     // Same physics underneath: the emulated arm ended exactly where the simulated one did.
-    assert_eq!(driver.io().model.joint_angles(), sim.model().joint_angles());
+    assert_eq!(
+        driver.io().model().joint_angles(),
+        sim.model().joint_angles()
+    );
 }
 
 #[test]
@@ -47,7 +52,7 @@ fn driver_reports_the_emulated_overflow() {
     assert_eq!(direct.faults, via_ports.faults);
     assert_eq!(direct.traces.error, via_ports.traces.error);
     assert!(via_ports.card_left_safe);
-    assert!(!driver.io().model.dda_running());
+    assert!(!driver.io().model().dda_running());
 }
 
 #[test]
@@ -66,17 +71,16 @@ fn emulator_rejects_stray_ports() {
 fn recorder_over_emulator_sees_the_status_reads() {
     let program = trapezoid_program(fig3_header(8), FIG3_START, [0.0, 0.01, 0.0], 0.5, 1.0);
     let model = Pcl832Model::new(SimParams::default(), &program.header, FIG3_START);
-    let mut driver = Pcl832::new(
-        RecordingPort::new(Pcl832Emulator::new(0x240, model)),
-        Pcl832Config::emulated(),
-    );
+    let port = RecordingPort::new(Pcl832Emulator::new(0x240, model));
+    let cycles = port.record_waits(port.inner.stepped_cycles());
+    let mut driver = Pcl832::new(port, Pcl832Config::emulated(), cycles);
     let options = ExecOptions {
         settle_cycles: 2,
         ..ExecOptions::default()
     };
     let report = execute(&mut driver, &program, &options).unwrap();
     assert!(report.completed(), "{}", report.summary());
-    let ops = &driver.io().ops;
+    let ops = driver.io().ops();
     let waits = ops.iter().filter(|o| **o == PortOp::Wait).count() as u64;
     assert_eq!(waits, program.cycles() + 2);
     // After every wait the driver reads the (assumed) status byte at +0x1C.

@@ -2,10 +2,19 @@
 
 use pmo_runtime::card::{Card, CardError};
 use pmo_runtime::driver::regs::{decode_error, decode_pulses, encode_error, encode_pulses};
-use pmo_runtime::driver::{DevPort, NullPort, Pcl832, Pcl832Config, PortOp, RecordingPort};
+use pmo_runtime::driver::{
+    DevPort, Immediate, NullPort, Pcl832, Pcl832Config, PortOp, RecordingPort,
+};
 use pmo_runtime::exec::{ExecOptions, execute};
 use pmo_runtime::sim::demo::{FIG3_START, fig3_header};
 use pmo_stdlib::program::{PulseProgram, TrajectorySample};
+
+/// The driver over a recorder, its waits in the same log.
+fn recorded(config: Pcl832Config) -> Pcl832<RecordingPort> {
+    let port = RecordingPort::new(NullPort);
+    let cycles = port.record_waits(Immediate::default());
+    Pcl832::new(port, config, cycles)
+}
 
 fn three_cycles() -> PulseProgram {
     let mut p = PulseProgram::new(
@@ -25,7 +34,7 @@ fn three_cycles() -> PulseProgram {
 #[test]
 fn three_cycle_program_writes_exactly_this() {
     use PortOp::*;
-    let mut card = Pcl832::new(RecordingPort::new(NullPort), Pcl832Config::default());
+    let mut card = recorded(Pcl832Config::default());
     let options = ExecOptions {
         settle_cycles: 0,
         ..ExecOptions::default()
@@ -67,23 +76,20 @@ fn three_cycle_program_writes_exactly_this() {
         Outw(0x250, 0),
         Outb(0x25A, 0),
     ];
-    assert_eq!(card.io().ops, expected);
+    assert_eq!(card.io().ops(), expected);
 }
 
 #[test]
 fn base_address_is_configurable() {
-    let mut card = Pcl832::new(
-        RecordingPort::new(NullPort),
-        Pcl832Config {
-            base: 0x300,
-            status_register: None,
-        },
-    );
+    let mut card = recorded(Pcl832Config {
+        base: 0x300,
+        ..Pcl832Config::default()
+    });
     card.reset().unwrap();
     card.set_gain(1, 63).unwrap();
     card.load_pulses(1, -4095).unwrap();
     assert_eq!(
-        card.io().ops,
+        card.io().ops(),
         vec![
             PortOp::Outb(0x31A, 0),
             PortOp::Outb(0x302, 63),
@@ -94,7 +100,7 @@ fn base_address_is_configurable() {
 
 #[test]
 fn refused_arguments_never_reach_a_port() {
-    let mut card = Pcl832::new(RecordingPort::new(NullPort), Pcl832Config::default());
+    let mut card = recorded(Pcl832Config::default());
     assert!(matches!(
         card.load_pulses(2, 4096),
         Err(CardError::PulsesOutOfRange {
@@ -115,7 +121,7 @@ fn refused_arguments_never_reach_a_port() {
     assert!(card.set_dda_time(0).is_err());
     assert!(matches!(card.enable_dda(), Err(CardError::NotReady(_))));
     assert!(matches!(card.wait_cycle(), Err(CardError::NotReady(_))));
-    assert!(card.io().ops.is_empty(), "{:?}", card.io().ops);
+    assert!(card.io().ops().is_empty(), "{:?}", card.io().ops());
 }
 
 #[test]

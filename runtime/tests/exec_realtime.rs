@@ -2,7 +2,7 @@
 
 use std::time::Instant;
 
-use pmo_runtime::driver::{Pcl832, Pcl832Config, Pcl832Emulator};
+use pmo_runtime::driver::{PcClock, Pcl832, Pcl832Config, Pcl832Emulator};
 use pmo_runtime::exec::{ExecOptions, FaultKind, Pacing, execute};
 use pmo_runtime::sim::demo::{FIG3_START, fig3_header, trapezoid_program};
 use pmo_runtime::sim::{Pcl832Model, SimCard, SimParams};
@@ -10,7 +10,9 @@ use pmo_stdlib::program::PulseProgram;
 
 fn run_real_time(program: &PulseProgram, settle: u32) -> pmo_runtime::exec::ExecutionReport {
     let model = Pcl832Model::new(SimParams::default(), &program.header, FIG3_START);
-    let mut card = Pcl832::new(Pcl832Emulator::new(0x240, model), Pcl832Config::emulated());
+    let emulator = Pcl832Emulator::new(0x240, model);
+    let cycles = PcClock::driving(Box::new(emulator.stepped_cycles()));
+    let mut card = Pcl832::new(emulator, Pcl832Config::emulated(), cycles);
     let options = ExecOptions {
         pacing: Pacing::RealTime,
         settle_cycles: settle,

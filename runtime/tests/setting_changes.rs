@@ -37,12 +37,11 @@ fn program() -> PulseProgram {
 fn run_on_emulator(program: &PulseProgram) -> (Vec<PortOp>, pmo_runtime::exec::ExecutionReport) {
     let q0 = program.trajectory[0].q;
     let model = Pcl832Model::new(SimParams::default(), &program.header, q0);
-    let mut card = Pcl832::new(
-        RecordingPort::new(Pcl832Emulator::new(0x240, model)),
-        Pcl832Config::emulated(),
-    );
+    let port = RecordingPort::new(Pcl832Emulator::new(0x240, model));
+    let cycles = port.record_waits(port.inner.stepped_cycles());
+    let mut card = Pcl832::new(port, Pcl832Config::emulated(), cycles);
     let report = execute(&mut card, program, &ExecOptions::default()).unwrap();
-    (card.io().ops.clone(), report)
+    (card.io().ops(), report)
 }
 
 /// The index of the cycle that was running when port op `i` happened:

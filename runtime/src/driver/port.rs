@@ -1,9 +1,12 @@
 //! Port I/O: the trait the driver is written against, `/dev/port`, and a recorder for tests.
+//! (The word-wide `ioperm` backend is [`super::ioperm`].)
 
 use std::fs::{File, OpenOptions};
 use std::io::{self, Read, Seek, SeekFrom, Write};
-use std::time::Instant;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
 
+use super::cycle::{Boundary, CycleError, CycleSource};
 use crate::card::CardError;
 
 /// x86 port I/O at 16-bit port addresses.
@@ -16,41 +19,14 @@ pub trait PortIo {
     fn inw(&mut self, port: u16) -> io::Result<u16>;
     /// Writes the 16-bit word `value` to `port`.
     fn outw(&mut self, port: u16, value: u16) -> io::Result<()>;
-    /// Waits for the DDA interrupt that ends the running cycle, due at `deadline`. User-space
-    /// hardware access cannot see the card's IRQ, so the default sleeps until the deadline (the
-    /// card's own clock runs the cycle); an emulator runs the simulated cycle instead.
-    fn wait_dda_interrupt(&mut self, deadline: Instant) -> io::Result<()> {
-        sleep_until(deadline);
-        Ok(())
-    }
-    /// True for an emulated card (no real time involved).
-    fn is_emulated(&self) -> bool {
-        false
-    }
-}
-
-/// Sleeps until `deadline`: coarse `thread::sleep`, then a short spin for the last 200 µs.
-pub fn sleep_until(deadline: Instant) {
-    const SPIN: std::time::Duration = std::time::Duration::from_micros(200);
-    loop {
-        let now = Instant::now();
-        if now >= deadline {
-            return;
-        }
-        let left = deadline - now;
-        if left > SPIN {
-            std::thread::sleep(left - SPIN);
-        } else {
-            std::hint::spin_loop();
-        }
-    }
 }
 
 /// Port I/O through Linux's `/dev/port` (seek to the port, read or write bytes).
 ///
 /// `/dev/port` does byte accesses: a word is written low byte (port) then high byte (port + 1),
-/// and read the same way. The public driver used 16-bit `outpw`/`inpw`; if the card's ASIC
-/// needs true 16-bit bus cycles, an `ioperm`-based backend is needed (not written yet).
+/// and read the same way, one system call each. The public driver used 16-bit `outpw`/`inpw`,
+/// which [`super::ioperm::IopermPort`] does; this backend stays for kernels without `ioperm`.
+#[derive(Debug)]
 pub struct DevPort {
     file: File,
 }
@@ -146,21 +122,15 @@ impl PortIo for NullPort {
     fn outw(&mut self, _port: u16, _value: u16) -> io::Result<()> {
         Ok(())
     }
-    fn wait_dda_interrupt(&mut self, _deadline: Instant) -> io::Result<()> {
-        Ok(())
-    }
-    fn is_emulated(&self) -> bool {
-        true
-    }
 }
 
-/// Records every access, passing it on to an inner port (a [`NullPort`] by default).
+/// Records every access, passing it on to an inner port (a [`NullPort`] by default); the waits
+/// of a cycle source made with [`RecordingPort::record_waits`] go into the same log.
 #[derive(Debug, Default)]
 pub struct RecordingPort<P = NullPort> {
     /// The port the accesses go to.
     pub inner: P,
-    /// Every access so far, in order.
-    pub ops: Vec<PortOp>,
+    log: Arc<Mutex<Vec<PortOp>>>,
 }
 
 impl<P: PortIo> RecordingPort<P> {
@@ -168,33 +138,66 @@ impl<P: PortIo> RecordingPort<P> {
     pub fn new(inner: P) -> Self {
         RecordingPort {
             inner,
-            ops: Vec::new(),
+            log: Arc::default(),
+        }
+    }
+
+    /// Every access so far, in order.
+    pub fn ops(&self) -> Vec<PortOp> {
+        self.log.lock().map(|l| l.clone()).unwrap_or_default()
+    }
+
+    /// `source`, logging each wait as [`PortOp::Wait`] between the port accesses.
+    pub fn record_waits<S: CycleSource>(&self, source: S) -> RecordedWaits<S> {
+        RecordedWaits {
+            inner: source,
+            log: self.log.clone(),
+        }
+    }
+
+    fn push(&self, op: PortOp) {
+        if let Ok(mut log) = self.log.lock() {
+            log.push(op);
         }
     }
 }
 
 impl<P: PortIo> PortIo for RecordingPort<P> {
     fn inb(&mut self, port: u16) -> io::Result<u8> {
-        self.ops.push(PortOp::Inb(port));
+        self.push(PortOp::Inb(port));
         self.inner.inb(port)
     }
     fn outb(&mut self, port: u16, value: u8) -> io::Result<()> {
-        self.ops.push(PortOp::Outb(port, value));
+        self.push(PortOp::Outb(port, value));
         self.inner.outb(port, value)
     }
     fn inw(&mut self, port: u16) -> io::Result<u16> {
-        self.ops.push(PortOp::Inw(port));
+        self.push(PortOp::Inw(port));
         self.inner.inw(port)
     }
     fn outw(&mut self, port: u16, value: u16) -> io::Result<()> {
-        self.ops.push(PortOp::Outw(port, value));
+        self.push(PortOp::Outw(port, value));
         self.inner.outw(port, value)
     }
-    fn wait_dda_interrupt(&mut self, deadline: Instant) -> io::Result<()> {
-        self.ops.push(PortOp::Wait);
-        self.inner.wait_dda_interrupt(deadline)
+}
+
+/// A cycle source whose waits a [`RecordingPort`] logs.
+pub struct RecordedWaits<S> {
+    inner: S,
+    log: Arc<Mutex<Vec<PortOp>>>,
+}
+
+impl<S: CycleSource> CycleSource for RecordedWaits<S> {
+    fn start(&mut self, period: Duration) -> Result<(), CycleError> {
+        self.inner.start(period)
     }
-    fn is_emulated(&self) -> bool {
-        self.inner.is_emulated()
+    fn wait(&mut self) -> Result<Boundary, CycleError> {
+        if let Ok(mut log) = self.log.lock() {
+            log.push(PortOp::Wait);
+        }
+        self.inner.wait()
+    }
+    fn is_simulated(&self) -> bool {
+        self.inner.is_simulated()
     }
 }

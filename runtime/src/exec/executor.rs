@@ -3,16 +3,16 @@
 use std::ops::Range;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use pmo_stdlib::hold;
 use pmo_stdlib::program::{PulseProgram, PulseTriple, Setting};
 
 use super::feed::{Feed, Phase};
-use super::report::{AxisReport, ExecutionReport, Fault, FaultKind, HoldReport, Lateness, Outcome};
-use super::{ExecError, ExecOptions, Pacing, StopLevel, Traces};
+use super::report::{AxisReport, ExecutionReport, Fault, FaultKind, HoldReport, Outcome};
+use super::timing::CycleTiming;
+use super::{ExecError, ExecOptions, Pacing, StopLevel, Traces, realtime};
 use crate::card::{AXES, Card, CardError};
-use crate::driver::port::sleep_until;
 
 /// What the executor tells an observer after each cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -181,21 +181,31 @@ impl<C: Card> Executor<C> {
             .map(|c| c.cycle)
             .filter(|&c| c > range.start && c < range.end)
             .collect();
+        // Everything the loop writes is allocated here: the traces for every cycle planned
+        // (a hold's cycles past them may still grow them), the timing histograms.
+        let planned = usize::try_from(program_cycles + u64::from(options.settle_cycles))
+            .unwrap_or(0)
+            .min(MAX_RESERVED_CYCLES);
+        let record = |n: usize| if options.record_traces { n } else { 0 };
         let mut run = Run {
             stats: Stats::default(),
-            traces: Traces::default(),
-            lateness: Lateness {
-                min_margin_s: f64::INFINITY,
-                ..Lateness::default()
+            traces: Traces {
+                error: Vec::with_capacity(record(planned)),
+                joint_angles: Vec::with_capacity(record(
+                    self.card.joint_angles().map_or(0, |_| planned),
+                )),
             },
-            wake_sum: 0.0,
+            timing: CycleTiming::new(program.period_at(range.start), options.clock_tolerance_ppm),
             done: 0,
             program_run: 0,
             settled: 0,
-            timed: Vec::new(),
+            timed: Vec::with_capacity(boundaries.len() + 1),
             hold: None,
         };
+        let real_time = options.pacing == Pacing::RealTime;
+        let rt = real_time.then(|| realtime::enter(&options.realtime));
         let result = self.cycles(program, &axes, &mut feed, &boundaries, options, &mut run);
+        let realtime = rt.map(|(_guard, setup)| setup).unwrap_or_default();
         let mut faults = Vec::new();
         if let Err(f) = result {
             faults.push(f);
@@ -222,7 +232,10 @@ impl<C: Card> Executor<C> {
         } else {
             self.park()
         };
-        let lateness = run.lateness();
+        let lateness = super::report::Lateness {
+            realtime,
+            ..run.timing.report()
+        };
         let end_q = run.hold.as_ref().and_then(|h| h.end_q).or_else(|| {
             let end = (range.start + run.program_run) as usize;
             program.trajectory.get(end).map(|s| s.q)
@@ -304,10 +317,8 @@ impl<C: Card> Executor<C> {
             }
             let period = self.card.period_s();
             load(&mut self.card, &first).map_err(|e| fault_at(run, e))?;
-            let t0 = Instant::now();
-            let tick = Duration::from_secs_f64(period);
+            run.timing.restart(period);
             let mut running = (first, phase);
-            let mut k: u32 = 0;
             loop {
                 self.check_stop(program, feed, options, run)?;
                 let next_phase = feed.peek();
@@ -322,11 +333,16 @@ impl<C: Card> Executor<C> {
                 if let Some((p, _)) = &next {
                     load(&mut self.card, p).map_err(|e| fault_at(run, e))?;
                 }
-                if options.pacing == Pacing::RealTime {
-                    run.pace(t0 + tick * (k + 1), k)?;
-                }
+                let loaded = Instant::now();
                 self.card.wait_cycle().map_err(|e| fault_at(run, e))?;
-                k = k.saturating_add(1);
+                if options.pacing == Pacing::RealTime
+                    && let Some(boundary) = self.card.last_boundary()
+                {
+                    run.timing.record(loaded, boundary).map_err(|kind| Fault {
+                        cycle: run.done,
+                        kind,
+                    })?;
+                }
                 self.cycle_done(axes, running, period, options, run)?;
                 match next {
                     Some(n) => running = n,
@@ -469,12 +485,14 @@ impl<C: Card> Executor<C> {
     }
 }
 
+/// Most cycles whose traces are allocated before a run (≈ 4 h at 15 ms; longer runs grow them).
+const MAX_RESERVED_CYCLES: usize = 1 << 20;
+
 /// The counters of one run.
 struct Run {
     stats: Stats,
     traces: Traces,
-    lateness: Lateness,
-    wake_sum: f64,
+    timing: CycleTiming,
     /// Cycles run (program, hold and settling).
     done: u64,
     program_run: u64,
@@ -484,48 +502,15 @@ struct Run {
     hold: Option<HoldReport>,
 }
 
-impl Run {
-    /// Real time: fails when the next cycle was latched after its boundary,
-    /// else sleeps to the deadline and records how late it woke.
-    fn pace(&mut self, deadline: Instant, k: u32) -> Result<(), Fault> {
-        let now = Instant::now();
-        let margin = deadline.saturating_duration_since(now).as_secs_f64()
-            - now.saturating_duration_since(deadline).as_secs_f64();
-        self.lateness.min_margin_s = self.lateness.min_margin_s.min(margin);
-        if margin < 0.0 && k > 0 {
-            self.lateness.late_count += 1;
-            return Err(Fault {
-                cycle: self.done,
-                kind: FaultKind::MissedCycle { late_s: -margin },
-            });
-        }
-        sleep_until(deadline);
-        let wake = Instant::now()
-            .saturating_duration_since(deadline)
-            .as_secs_f64();
-        self.lateness.cycles += 1;
-        self.lateness.max_s = self.lateness.max_s.max(wake);
-        self.wake_sum += wake;
-        Ok(())
-    }
-
-    fn lateness(&self) -> Lateness {
-        let mut l = self.lateness.clone();
-        if l.cycles > 0 {
-            l.mean_s = self.wake_sum / l.cycles as f64;
-        }
-        if !l.min_margin_s.is_finite() {
-            l.min_margin_s = 0.0;
-        }
-        l
-    }
-}
-
 fn card_fault(cycle: u64, e: CardError) -> Fault {
     match e {
         CardError::Overflow { axis, cycle } => Fault {
             cycle,
             kind: FaultKind::Overflow { axis },
+        },
+        CardError::EarlyInterrupt { cycle, after_s } => Fault {
+            cycle,
+            kind: FaultKind::OverflowInterrupt { after_s },
         },
         other => Fault {
             cycle,

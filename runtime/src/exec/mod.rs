@@ -14,23 +14,34 @@
 //! card that still holds its gains, error counters and (simulated) arm; [`execute`] is one run
 //! from a reset to a reset.
 //!
-//! In [`Pacing::RealTime`] the loop keeps absolute deadlines `t0 + (k+1)·T` from the instant the
-//! DDA started (no drift), records how late it woke after each boundary, and stops with
-//! [`FaultKind::MissedCycle`] when the next cycle's pulses were not latched in time.
+//! In [`Pacing::RealTime`] the card's cycle source (its interrupt, or PC-clock deadlines; see
+//! [`crate::driver::cycle`]) blocks until each boundary; the loop runs with the real-time setup
+//! of [`realtime`] (SCHED_FIFO, memory locked, stack touched), records how late it woke and how
+//! much slack each load left ([`Lateness`]), and stops with [`FaultKind::MissedCycle`] when the
+//! next cycle's pulses were not latched in time or a boundary was missed, and with
+//! [`FaultKind::ClockDrift`] before the PC clock's drift could cost a cycle. Inside the loop
+//! there is no allocation, lock or system call besides the port accesses and the wait
+//! (`runtime/tests/exec_no_alloc.rs`).
 
 // Per-axis arrays indexed side by side read clearer with indices.
 #![allow(clippy::needless_range_loop)]
 
 mod executor;
 mod feed;
+pub mod histogram;
+pub mod realtime;
 pub mod report;
 mod stop;
+mod timing;
 
 pub use executor::{CycleControl, CycleInfo, CycleObserver, Executor};
+pub use realtime::RealtimeOptions;
 pub use report::{
-    AxisReport, ExecutionReport, Fault, FaultKind, HoldReport, Lateness, Outcome, Traces,
+    AxisReport, ExecutionReport, Fault, FaultKind, HoldReport, LatencyHistogram, Lateness, Outcome,
+    TimingSource, Traces,
 };
 pub use stop::{StopLevel, StopRequest};
+pub use timing::DEFAULT_CLOCK_TOLERANCE_PPM;
 
 use std::sync::Arc;
 use std::sync::atomic::AtomicU64;
@@ -52,7 +63,7 @@ pub enum Pacing {
     /// As fast as the card lets it (simulator, emulator): no sleeping.
     #[default]
     Fast,
-    /// One cycle per DDA period of wall-clock time, absolute deadlines.
+    /// One cycle per DDA period of real time, as the card's cycle source tells it, monitored.
     RealTime,
 }
 
@@ -62,6 +73,11 @@ pub enum Pacing {
 pub struct ExecOptions {
     /// Fast (simulator) or one DDA period per cycle (real card).
     pub pacing: Pacing,
+    /// Real time: scheduling, memory locking and pinning of the loop's thread.
+    pub realtime: RealtimeOptions,
+    /// Real time on the PC clock: the bound assumed on its drift against the card's crystal,
+    /// ppm; the run stops before that much drift could cost a cycle.
+    pub clock_tolerance_ppm: f64,
     /// Stop when |error counter| exceeds this (pulses); `None`: only the card's overflow stops.
     /// Default 1500, below the counter's ±2047 so the executor stops before the card faults.
     pub following_error_limit: Option<u32>,
@@ -90,6 +106,8 @@ impl Default for ExecOptions {
     fn default() -> Self {
         ExecOptions {
             pacing: Pacing::Fast,
+            realtime: RealtimeOptions::default(),
+            clock_tolerance_ppm: DEFAULT_CLOCK_TOLERANCE_PPM,
             following_error_limit: Some(1500),
             settle_cycles: 40,
             position_tolerance: Some(DEFAULT_POSITION_TOLERANCE),
@@ -190,7 +208,7 @@ pub fn simulate(
     execute(&mut card, program, options)
 }
 
-/// Runs `program` on the real PCL-832 through `/dev/port`, in real time.
+/// Runs `program` on the real PCL-832 (ports and cycle source as `config` says), in real time.
 pub fn run_on_pcl832(
     program: &PulseProgram,
     config: crate::driver::Pcl832Config,

@@ -2,6 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use super::histogram::LatencyHistogram;
+pub use super::realtime::RealtimeSetup;
+
 /// How an execution ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -57,10 +60,27 @@ pub enum FaultKind {
         /// Card axis, 1–3.
         axis: u8,
     },
-    /// Real-time mode: the next cycle's pulses were not loaded before the cycle boundary.
+    /// Real-time mode: the next cycle's pulses were not loaded before the cycle boundary
+    /// (or a whole boundary passed unseen).
     MissedCycle {
         /// How late the host was, s.
         late_s: f64,
+    },
+    /// The PC clock paced the card, and the worst drift its crystal may have against the
+    /// card's (the tolerance) could now exceed the slack: stopped before it costs a cycle.
+    ClockDrift {
+        /// Time since the DDA started, s.
+        elapsed_s: f64,
+        /// The assumed bound on the drift, ppm (`--clock-tolerance`).
+        tolerance_ppm: f64,
+        /// Half a period less the worst wake-up: what drift may take, s.
+        budget_s: f64,
+    },
+    /// An interrupt mid-cycle on a card without a status register: the error counter overflow
+    /// interrupt (the card reset itself; the axis is not known).
+    OverflowInterrupt {
+        /// Time since the cycle started, s.
+        after_s: f64,
     },
     /// The user asked to stop.
     Interrupted,
@@ -107,6 +127,20 @@ impl std::fmt::Display for Fault {
                 "cycle {c}: missed the DDA deadline by {:.3} ms",
                 late_s * 1e3
             ),
+            FaultKind::ClockDrift {
+                elapsed_s,
+                tolerance_ppm,
+                budget_s,
+            } => write!(
+                f,
+                "cycle {c}: paced by the PC clock for {elapsed_s:.1} s, drift of up to {tolerance_ppm} ppm may now exceed the {:.3} ms a load may slip: stopped before it costs a cycle (use the card's interrupt, docs/hardware.md, or a measured `--clock-tolerance`)",
+                budget_s * 1e3
+            ),
+            FaultKind::OverflowInterrupt { after_s } => write!(
+                f,
+                "cycle {c}: an interrupt {:.3} ms into the cycle, before its end: the error counter overflow interrupt (the card reset itself)",
+                after_s * 1e3
+            ),
             FaultKind::Interrupted => write!(f, "cycle {c}: interrupted by the user"),
             FaultKind::Card { message } => write!(f, "cycle {c}: card error: {message}"),
             FaultKind::OffTarget {
@@ -136,8 +170,22 @@ pub struct AxisReport {
     pub final_error: i32,
 }
 
+/// What told the real-time executor that a cycle ended.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TimingSource {
+    /// Nothing (fast mode, simulated time).
+    #[default]
+    None,
+    /// PC-clock deadlines.
+    PcClock,
+    /// The card's DDA interrupt.
+    Interrupt,
+}
+
 /// Real-time mode timing. All zero in fast mode.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Lateness {
     /// Cycles timed.
     pub cycles: u64,
@@ -149,6 +197,23 @@ pub struct Lateness {
     pub late_count: u64,
     /// Smallest slack between loading the next cycle and the boundary, s.
     pub min_margin_s: f64,
+    /// What timed the cycles.
+    pub source: TimingSource,
+    /// Wake-up lateness after each boundary (from the deadline, or from the interrupt's
+    /// estimated instant).
+    pub wake: LatencyHistogram,
+    /// Slack: time left between loading cycle k + 1 and the end of cycle k.
+    pub slack: LatencyHistogram,
+    /// The card's clock against the PC's, ppm (positive: the card is slower), measured from
+    /// its interrupts; `None` with the PC clock (nothing to measure against).
+    pub drift_ppm: Option<f64>,
+    /// That drift accumulated over the run, s.
+    pub drift_s: Option<f64>,
+    /// PC clock on a real card: the drift the run could absorb, s (half a period less the
+    /// worst wake-up).
+    pub drift_budget_s: Option<f64>,
+    /// Scheduling, memory locking and pinning in force, and what was refused.
+    pub realtime: RealtimeSetup,
 }
 
 /// Per-cycle traces, sample k at the end of DDA cycle k.
