@@ -73,6 +73,7 @@ pub mod driver;
 pub mod engine;
 pub mod exec;
 pub mod facts;
+pub mod latency;
 pub mod live;
 pub mod lsp;
 pub mod plots;

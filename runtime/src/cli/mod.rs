@@ -1,15 +1,18 @@
-//! The `pmo` command: `check`, `compile`, `run`, `repl`.
+//! The `pmo` command: `check`, `compile`, `run`, `repl`, `latency`.
 //!
 //! Exit codes: 0 ok, 1 the script has errors, 2 usage error, unreadable
 //! input or unwritable output, 3 (run, repl) an execution stopped on a fault.
 //! A script named `-` is read from standard input.
 
+mod card_args;
 mod check;
 mod compile;
 mod files;
 mod generate;
+mod latency;
 mod progress;
 mod run;
+mod timing_text;
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -119,7 +122,16 @@ pub enum Command {
         /// Print the summary and the execution report as JSON.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        realtime: card_args::RealtimeArgs,
+        #[command(flatten)]
+        card_args: card_args::CardArgs,
     },
+    /// Run the executor's real-time loop against the emulated card and tell whether this PC
+    /// can drive the PCL-832 at a DDA cycle with margin (like LinuxCNC's latency test).
+    ///
+    /// Exit code 3: it cannot (a missed cycle, or a worst cycle over half its budget).
+    Latency(latency::LatencyArgs),
     /// The interactive REPL at the robot (simulator by default); each
     /// statement runs at once. With standard input not a terminal (or
     /// `--json`), the protocol for other programs: one answer per entry.
@@ -204,6 +216,8 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
             position_tolerance,
             png,
             json,
+            realtime,
+            card_args,
         } => {
             let options = run::RunOptions {
                 target: card,
@@ -213,9 +227,12 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
                 position_tolerance,
                 png,
                 json,
+                realtime,
+                card: card_args,
             };
             run::run(&file, &options, &limits, out)
         }
+        Command::Latency(args) => latency::run(&args, out),
         Command::Completions { shell } => generate::completions(shell, out),
         Command::Man => generate::man_page(out),
         // The REPL and the language server talk to the terminal or the

@@ -11,7 +11,6 @@ use std::sync::atomic::AtomicU64;
 
 use super::{EXIT_USAGE, Output, compile_file, display_name, files, progress};
 use crate::compile::{CompileOutput, Summary};
-use crate::driver::Pcl832Config;
 use crate::engine::Limits;
 use crate::exec::{self, ExecOptions, ExecutionReport, Pacing, StopRequest};
 use crate::plots::{self, PlotOptions, RunTrace};
@@ -42,6 +41,10 @@ pub struct RunOptions {
     pub position_tolerance: u32,
     pub png: bool,
     pub json: bool,
+    /// The real card's loop: scheduling, pinning.
+    pub realtime: super::card_args::RealtimeArgs,
+    /// The real card's ports and cycle source.
+    pub card: super::card_args::CardArgs,
 }
 
 pub fn run(path: &Path, options: &RunOptions, limits: &Limits, out: &mut Output) -> i32 {
@@ -141,12 +144,11 @@ fn execute(
                 stop: Some(stop),
                 progress: Some(progress),
                 position_tolerance: Some(options.position_tolerance),
+                realtime: options.realtime.options(),
+                clock_tolerance_ppm: options.card.clock_tolerance,
                 ..ExecOptions::default()
             };
-            let config = Pcl832Config {
-                base,
-                ..Pcl832Config::default()
-            };
+            let config = options.card.config(base);
             exec::run_on_pcl832(program, config, &opts).map_err(|e| e.to_string())
         }
     }
@@ -172,14 +174,7 @@ fn execution_text(report: &ExecutionReport, target: Target) -> String {
         ));
     }
     if target == Target::Pcl832 {
-        let l = &report.lateness;
-        s.push_str(&format!(
-            "lateness     max {:.3} ms, mean {:.3} ms, {} late of {} cycles\n",
-            l.max_s * 1e3,
-            l.mean_s * 1e3,
-            l.late_count,
-            l.cycles
-        ));
+        s.push_str(&super::timing_text::lateness_text(&report.lateness));
     }
     if let Some(h) = &report.hold {
         s.push_str(&format!("held         {}\n", hold_text(h)));
@@ -237,8 +232,13 @@ fn write_plots(
         png: options.png,
         title,
     };
-    let drawn =
+    let mut drawn =
         plots::write_plots(program, &trace, &opts).map_err(|e: plots::PlotError| e.to_string())?;
+    if options.target == Target::Pcl832 {
+        let file = staging.path.join("latency.svg");
+        plots::latency::write(&report.lateness, &file).map_err(|e| e.to_string())?;
+        drawn.push(file);
+    }
     staging
         .publish(&drawn, &dir)
         .map_err(|e| format!("cannot write plots to {}: {e}", dir.display()))

@@ -5,7 +5,8 @@
 //! With a PC-clock deadline the boundary is the deadline. With the card's interrupt the
 //! boundary is estimated as the lower envelope of the wake-ups on the card's measured period:
 //! `b_k = min(woke_k, b_(k−1) + T_card)`, since a wake-up never precedes its interrupt; the
-//! card's period is fitted (least squares, online) over the run, which is also the drift.
+//! card's period is fitted (least squares, online) over the run, which is also the drift, and
+//! held within the drift tolerance of the nominal period while the fit is young.
 
 use std::time::Instant;
 
@@ -110,7 +111,11 @@ impl CycleTiming {
             }
             BoundaryClock::Interrupt => {
                 self.source = TimingSource::Interrupt;
-                (self.interrupt_boundary(jump, b.woke), false)
+                match self.interrupt_boundary(jump, b.woke) {
+                    Some(at) => (at, false),
+                    // The span's first interrupt: nothing to estimate its instant from yet.
+                    None => return Ok(()),
+                }
             }
         };
         let wake = b.woke.saturating_duration_since(at).as_secs_f64();
@@ -146,22 +151,29 @@ impl CycleTiming {
         Ok(())
     }
 
-    fn interrupt_boundary(&mut self, jump: u64, woke: Instant) -> Instant {
+    /// The estimated instant of this interrupt's boundary (`None` for a span's first).
+    fn interrupt_boundary(&mut self, jump: u64, woke: Instant) -> Option<Instant> {
         let first = *self.first.get_or_insert(woke);
         self.fit.add(
             self.ended as f64,
             woke.saturating_duration_since(first).as_secs_f64(),
         );
-        let period = self.fit.slope().unwrap_or(self.period_s);
-        let at = match self.boundary {
-            Some(b) => {
-                let predicted = b + std::time::Duration::from_secs_f64(period * jump as f64);
-                predicted.min(woke)
-            }
-            None => woke,
-        };
-        self.boundary = Some(at);
+        let at = self.boundary.map(|b| {
+            let predicted =
+                b + std::time::Duration::from_secs_f64(self.card_period() * jump as f64);
+            predicted.min(woke)
+        });
+        self.boundary = Some(at.unwrap_or(woke));
         at
+    }
+
+    /// The card's period as fitted, within the drift tolerance of the nominal one: a fit over
+    /// few, noisy wake-ups may not bend the envelope further than the crystals can.
+    fn card_period(&self) -> f64 {
+        let bound = self.period_s * self.tolerance_ppm * 1e-6;
+        self.fit.slope().map_or(self.period_s, |p| {
+            p.clamp(self.period_s - bound, self.period_s + bound)
+        })
     }
 
     /// The report of the run so far.

@@ -13,6 +13,7 @@
 mod following_error;
 mod joint_rates;
 mod joints;
+pub mod latency;
 mod path;
 mod path_error;
 mod pulses;
