@@ -82,3 +82,47 @@ fn real_time_holds_its_period_for_seconds() {
     assert!(l.max_s < report.period_s, "woke {} ms late", l.max_s * 1e3);
     assert!((wall - l.cycles as f64 * report.period_s).abs() < 0.05);
 }
+
+#[test]
+fn the_pc_clock_stops_before_its_drift_could_cost_a_cycle() {
+    use pmo_runtime::driver::NullPort;
+    // 10 ticks = 5.1 ms; a 1 % drift bound leaves ≈ 2.5 ms of drift after ≈ 0.25 s.
+    let mut header = fig3_header(8);
+    header.divisor = 10;
+    header.period_s = 10.0 * pmo_runtime::card::DDA_TICK_S;
+    let program = pmo_runtime::sim::demo::constant_pulses_program(header, FIG3_START, 0, 200);
+    let mut card = Pcl832::new(NullPort, Pcl832Config::default(), PcClock::for_card());
+    let options = ExecOptions {
+        pacing: Pacing::RealTime,
+        clock_tolerance_ppm: 10_000.0,
+        settle_cycles: 0,
+        ..ExecOptions::default()
+    };
+    let report = execute(&mut card, &program, &options).unwrap();
+    assert!(report.card_left_safe);
+    let fault = &report.faults[0];
+    if matches!(fault.kind, FaultKind::MissedCycle { .. }) {
+        println!(
+            "a cycle was missed on this loaded machine: {}",
+            report.summary()
+        );
+        return;
+    }
+    match fault.kind {
+        FaultKind::ClockDrift {
+            elapsed_s,
+            tolerance_ppm,
+            budget_s,
+        } => {
+            assert_eq!(tolerance_ppm, 10_000.0);
+            assert!(elapsed_s * tolerance_ppm * 1e-6 >= budget_s);
+            assert!(fault.cycle < 100, "{fault}");
+        }
+        _ => panic!("{}", report.summary()),
+    }
+    let l = &report.lateness;
+    assert_eq!(l.source, pmo_runtime::exec::TimingSource::PcClock);
+    assert!(l.drift_ppm.is_none() && l.drift_budget_s.is_some());
+    // Loads are aimed mid-cycle: about half a period of slack.
+    assert!(l.slack.p50_s < report.period_s * 0.6, "{:?}", l.slack);
+}

@@ -18,6 +18,9 @@ pub(crate) fn lateness_text(l: &Lateness) -> String {
     if rt.memory_locked {
         setup.push("memory locked".into());
     }
+    if rt.idle_states_limited {
+        setup.push("no deep idle states".into());
+    }
     if let Some(cpu) = rt.cpu {
         setup.push(format!("on CPU {cpu}"));
     }

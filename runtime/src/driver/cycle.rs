@@ -29,6 +29,8 @@ pub enum BoundaryClock {
     Deadline {
         /// The absolute deadline the host slept to.
         due: Instant,
+        /// How long after the card's boundary (as the PC clock reckons it) the deadline lies.
+        phase: Duration,
         /// The card keeps its own time (a real card): the two clocks drift apart. False when
         /// the PC clock also runs the card (an emulator stepped by it).
         drifts: bool,
@@ -158,6 +160,7 @@ impl CycleSource for PcClock {
             woke,
             clock: BoundaryClock::Deadline {
                 due: t0 + self.phase + self.period * cycle_count(self.ended),
+                phase: self.phase,
                 drifts: self.card.is_none(),
             },
         })

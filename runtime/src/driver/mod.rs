@@ -81,8 +81,10 @@ pub struct Pcl832<P: PortIo> {
     cycles: Box<dyn CycleSource>,
     config: Pcl832Config,
     divisor: u16,
-    /// The DDA runs (first enable after a reset).
+    /// The DDA runs (first enable after a reset or after it ran out).
     started: bool,
+    /// A cycle was latched since the last boundary: without one the DDA stops at the next.
+    latched: bool,
     /// Cycles ended since the DDA started, as the cycle source counted them.
     cycle: u64,
     last: Option<Boundary>,
@@ -118,6 +120,7 @@ impl<P: PortIo> Pcl832<P> {
             config,
             divisor: 0,
             started: false,
+            latched: false,
             cycle: 0,
             last: None,
         }
@@ -172,6 +175,7 @@ impl<P: PortIo> Card for Pcl832<P> {
     fn reset(&mut self) -> Result<(), CardError> {
         self.outb(RESET_REGISTER, 0, "resetting the card")?;
         self.started = false;
+        self.latched = false;
         self.cycle = 0;
         Ok(())
     }
@@ -224,6 +228,8 @@ impl<P: PortIo> Card for Pcl832<P> {
             self.started = true;
             self.cycle = 0;
             self.last = None;
+        } else {
+            self.latched = true;
         }
         Ok(())
     }
@@ -259,6 +265,9 @@ impl<P: PortIo> Card for Pcl832<P> {
         }
         let ended = self.cycle;
         let boundary = self.cycles.wait().map_err(cycle_error)?;
+        // Nothing latched for the next cycle: the DDA stopped at this boundary, and the next
+        // enable starts it (and its count) afresh.
+        self.started = std::mem::take(&mut self.latched);
         let previous = self.last.replace(boundary);
         let overflowed = match self.read_status()? {
             Some(s) => (0..AXES).find(|a| s & (1 << a) != 0).map(|a| a as u8 + 1),
@@ -346,6 +355,7 @@ mod tests {
         let deadline = Boundary {
             clock: BoundaryClock::Deadline {
                 due: t,
+                phase: Duration::ZERO,
                 drifts: true,
             },
             ..irq(2, t + ms(1))

@@ -1,5 +1,6 @@
 //! Real-time hygiene of the thread that runs the cycle loop: SCHED_FIFO, memory locked, the
-//! stack touched, optionally one CPU. All best effort: where the system refuses, the run goes
+//! stack touched, the CPUs kept out of deep idle states (`/dev/cpu_dma_latency` held at 0 µs,
+//! as `cyclictest` does), optionally one CPU. All best effort: where the system refuses, the run goes
 //! on with a warning in the report (a simulator host or a CI box must still work).
 //!
 //! The previous policy and CPU set are restored, and memory unlocked, when the run ends, so an
@@ -47,6 +48,9 @@ pub struct RealtimeSetup {
     pub cpu: Option<usize>,
     /// Memory was locked.
     pub memory_locked: bool,
+    /// `/dev/cpu_dma_latency` was held at 0 µs (no deep C-state to wake from).
+    #[serde(default)]
+    pub idle_states_limited: bool,
     /// What was asked and refused, and what it means.
     pub warnings: Vec<String>,
 }
@@ -56,7 +60,12 @@ pub struct RealtimeGuard {
     policy: Option<(i32, libc::sched_param)>,
     cpus: Option<libc::cpu_set_t>,
     locked: bool,
+    /// The PM QoS request lasts while the file is open.
+    _dma_latency: Option<std::fs::File>,
 }
+
+/// The kernel's PM QoS interface: a 32-bit latency bound, in force while the file is open.
+const CPU_DMA_LATENCY: &str = "/dev/cpu_dma_latency";
 
 /// Sets SCHED_FIFO at `priority` on the calling thread.
 pub fn set_fifo_priority(priority: u8) -> io::Result<()> {
@@ -78,6 +87,7 @@ pub fn enter(options: &RealtimeOptions) -> (RealtimeGuard, RealtimeSetup) {
         policy: None,
         cpus: None,
         locked: false,
+        _dma_latency: None,
     };
     if let Some(p) = options.priority {
         let previous = current_policy();
@@ -114,6 +124,14 @@ pub fn enter(options: &RealtimeOptions) -> (RealtimeGuard, RealtimeSetup) {
                 io::Error::last_os_error()
             ));
         }
+    }
+    if let Ok(mut f) = std::fs::OpenOptions::new()
+        .write(true)
+        .open(CPU_DMA_LATENCY)
+        && std::io::Write::write_all(&mut f, &0i32.to_ne_bytes()).is_ok()
+    {
+        setup.idle_states_limited = true;
+        guard._dma_latency = Some(f);
     }
     touch_stack();
     (guard, setup)

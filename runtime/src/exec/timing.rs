@@ -103,22 +103,23 @@ impl CycleTiming {
     pub(super) fn record(&mut self, loaded: Instant, b: Boundary) -> Result<(), FaultKind> {
         let jump = b.ended.saturating_sub(self.ended).max(1);
         self.ended = b.ended;
-        let (at, drifts) = match b.clock {
+        // When the host meant to wake, and when the card's cycle ended.
+        let (due, at, drifts) = match b.clock {
             BoundaryClock::Simulated => return Ok(()),
-            BoundaryClock::Deadline { due, drifts } => {
+            BoundaryClock::Deadline { due, phase, drifts } => {
                 self.source = TimingSource::PcClock;
-                (due, drifts)
+                (due, due.checked_sub(phase).unwrap_or(due), drifts)
             }
             BoundaryClock::Interrupt => {
                 self.source = TimingSource::Interrupt;
                 match self.interrupt_boundary(jump, b.woke) {
-                    Some(at) => (at, false),
+                    Some(at) => (at, at, false),
                     // The span's first interrupt: nothing to estimate its instant from yet.
                     None => return Ok(()),
                 }
             }
         };
-        let wake = b.woke.saturating_duration_since(at).as_secs_f64();
+        let wake = b.woke.saturating_duration_since(due).as_secs_f64();
         let slack = signed_s(at, loaded);
         self.wake.record(wake);
         self.wake_sum += wake;
