@@ -102,15 +102,15 @@ pub struct PcClock {
 impl PcClock {
     /// The fallback for a real card whose interrupt pmo cannot see: half-cycle phase.
     pub fn for_card() -> Self {
-        PcClock::with_phase(None)
+        PcClock::new(None)
     }
 
     /// Paces an on-demand emulated card (`card` runs one cycle per wait) in real time.
     pub fn driving(card: Box<dyn CycleSource>) -> Self {
-        PcClock::with_phase(Some(card))
+        PcClock::new(Some(card))
     }
 
-    fn with_phase(card: Option<Box<dyn CycleSource>>) -> Self {
+    fn new(card: Option<Box<dyn CycleSource>>) -> Self {
         PcClock {
             phase: Duration::ZERO,
             period: Duration::ZERO,
@@ -151,8 +151,13 @@ impl CycleSource for PcClock {
         };
         self.ended += 1 + extra;
         if let Some(card) = &mut self.card {
-            for _ in 0..=extra {
-                card.wait()?;
+            for i in 0..=extra {
+                match card.wait() {
+                    Ok(_) => {}
+                    // The boundaries slept through ran the card out of latched cycles.
+                    Err(CycleError::Idle) if i > 0 => break,
+                    Err(e) => return Err(e),
+                }
             }
         }
         Ok(Boundary {

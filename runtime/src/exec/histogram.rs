@@ -1,14 +1,15 @@
 //! A latency histogram that records in constant time and memory: no allocation per sample, so
 //! the cycle loop can record into it (the bins are allocated, and touched, before the loop).
 //!
-//! Bins are log-linear over nanoseconds, 16 per power of two: a percentile is exact to 1/16
-//! (6 %), reported as its bin's upper bound (never optimistic); the maximum is exact.
+//! Bins are log-linear over nanoseconds, 128 per power of two: a percentile is exact to 1/128
+//! (0.8 %: 0.1 ms on a 15 ms slack, 1 µs on a 100 µs wake-up), reported as its bin's upper
+//! bound (never optimistic); the maximum is exact.
 
 use serde::{Deserialize, Serialize};
 
-const SUB_BITS: u32 = 4;
+const SUB_BITS: u32 = 7;
 const SUB: usize = 1 << SUB_BITS;
-/// Up to 2^43 ns ≈ 2.4 h per sample; longer ones land in the last bin.
+/// Up to 2^43 ns ≈ 2.4 h per sample; longer ones land in the last bin (37 kB of bins).
 const BINS: usize = (44 - SUB_BITS as usize) * SUB;
 
 /// Samples of a duration, binned.
@@ -94,6 +95,9 @@ impl Histogram {
     }
 }
 
+/// How far down a bin reaches: a bin holds values from its upper bound × this.
+pub const BIN_LOWER_RATIO: f64 = SUB as f64 / (SUB + 1) as f64;
+
 /// A histogram as reports carry it.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct LatencyHistogram {
@@ -117,24 +121,22 @@ mod tests {
 
     #[test]
     fn bins_are_ordered_and_tight() {
-        for ns in [
-            0u64, 1, 15, 16, 17, 100, 1000, 12_345, 1_000_000, 15_000_000,
-        ] {
+        for ns in [0u64, 1, 127, 128, 129, 1000, 12_345, 1_000_000, 15_000_000] {
             let i = bin(ns);
             assert!(lower(i) <= ns && ns < lower(i + 1), "{ns} in bin {i}");
-            assert!(lower(i + 1) - lower(i) <= ns / 16 + 1, "{ns}");
+            assert!(lower(i + 1) - lower(i) <= ns / SUB as u64 + 1, "{ns}");
         }
     }
 
     #[test]
-    fn quantiles_within_a_sixteenth() {
+    fn quantiles_within_a_bin() {
         let mut h = Histogram::default();
         for us in 1..=1000 {
             h.record(us as f64 * 1e-6);
         }
         let r = h.report();
         assert_eq!(r.count, 1000);
-        assert!((r.p50_s / 500e-6 - 1.0).abs() < 1.0 / 16.0, "{}", r.p50_s);
+        assert!((r.p50_s / 500e-6 - 1.0).abs() < 1.0 / SUB as f64, "{}", r.p50_s);
         assert!(r.p99_s >= 990e-6 && r.p99_s <= 1000e-6, "{}", r.p99_s);
         assert!((r.max_s - 1000e-6).abs() < 1e-12);
         assert_eq!(r.bins.iter().map(|b| b.1).sum::<u64>(), 1000);

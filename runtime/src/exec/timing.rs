@@ -88,13 +88,14 @@ impl CycleTiming {
     }
 
     /// The DDA (re)started: a new span of cycles with its own count, start and period (the
-    /// drift is fitted over the latest span).
+    /// drift is fitted, and the PC clock's drift bounded, over the latest span).
     pub(super) fn restart(&mut self, period_s: f64) {
         self.period_s = period_s;
         self.ended = 0;
         self.first = None;
         self.boundary = None;
         self.fit = PeriodFit::default();
+        self.elapsed_s = 0.0;
     }
 
     /// One boundary `b`, the next cycle's load having finished at `loaded`; a fault when the

@@ -9,6 +9,7 @@ use plotters::prelude::*;
 
 use super::style::{self, Context};
 use super::{DrawError, DrawResult, PlotError};
+use crate::exec::histogram::BIN_LOWER_RATIO;
 use crate::exec::{LatencyHistogram, Lateness};
 
 /// Draws `lateness` into the SVG file `path`.
@@ -96,10 +97,9 @@ where
         .label_style(ctx.font.tick())
         .axis_desc_style(ctx.font.axis())
         .draw()?;
-    // A bin holds values up to its bound and down to 16/17 of it (16 bins per octave).
     chart.draw_series(h.bins.iter().map(|&(upper, n)| {
         let x1 = us(upper);
-        Rectangle::new([(x1 * 16.0 / 17.0, 0.5), (x1, n as f64)], colour.filled())
+        Rectangle::new([(x1 * BIN_LOWER_RATIO, 0.5), (x1, n as f64)], colour.filled())
     }))?;
     Ok(())
 }
