@@ -93,6 +93,8 @@ pub fn run(test: &LatencyTest) -> Result<LatencyResult, String> {
         realtime: test.realtime.clone(),
         settle_cycles: 0,
         record_traces: false,
+        // The arm is at rest: a late cycle costs nothing, and the test must see them all.
+        stop_on_missed_cycle: false,
         ..ExecOptions::default()
     };
     // The line (and its thread) must outlive the run.

@@ -142,6 +142,29 @@ fn a_late_load_is_detected_and_stops_the_run_safely() {
 }
 
 #[test]
+fn a_latency_test_counts_a_late_load_and_goes_on() {
+    let program = constant_pulses_program(fig3_header(8), FIG3_START, 0, 20);
+    let stall = CycleObserver(Arc::new(|info| {
+        if info.index == 3 {
+            std::thread::sleep(Duration::from_millis(22));
+        }
+        CycleControl::Continue
+    }));
+    let options = ExecOptions {
+        observer: Some(stall),
+        stop_on_missed_cycle: false,
+        ..real_time()
+    };
+    let (_, report, running) = on_interrupts(&program, IrqOptions::default(), &options);
+    assert!(report.completed(), "{}", report.summary());
+    assert_eq!(report.cycles_run, 20);
+    assert!(report.lateness.late_count >= 1, "{:?}", report.lateness);
+    assert!(report.lateness.min_margin_s < 0.0);
+    assert!(report.card_left_safe);
+    assert!(!running);
+}
+
+#[test]
 fn the_overflow_interrupt_stops_the_run_safely() {
     let program = constant_pulses_program(fig3_header(8), FIG3_START, 2500, 20);
     let options = ExecOptions {

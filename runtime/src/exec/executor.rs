@@ -337,11 +337,18 @@ impl<C: Card> Executor<C> {
                 self.card.wait_cycle().map_err(|e| fault_at(run, e))?;
                 if options.pacing == Pacing::RealTime
                     && let Some(boundary) = self.card.last_boundary()
+                    && let Err(kind) = run.timing.record(loaded, boundary)
                 {
-                    run.timing.record(loaded, boundary).map_err(|kind| Fault {
-                        cycle: run.done,
-                        kind,
-                    })?;
+                    let counted = !options.stop_on_missed_cycle
+                        && matches!(kind, FaultKind::MissedCycle { .. });
+                    if !counted {
+                        return Err(Fault {
+                            cycle: run.done,
+                            kind,
+                        });
+                    }
+                    // The card ran out and our load restarted it: its boundaries moved.
+                    run.timing.resync();
                 }
                 self.cycle_done(axes, running, period, options, run)?;
                 match next {

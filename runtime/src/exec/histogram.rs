@@ -136,7 +136,11 @@ mod tests {
         }
         let r = h.report();
         assert_eq!(r.count, 1000);
-        assert!((r.p50_s / 500e-6 - 1.0).abs() < 1.0 / SUB as f64, "{}", r.p50_s);
+        assert!(
+            (r.p50_s / 500e-6 - 1.0).abs() < 1.0 / SUB as f64,
+            "{}",
+            r.p50_s
+        );
         assert!(r.p99_s >= 990e-6 && r.p99_s <= 1000e-6, "{}", r.p99_s);
         assert!((r.max_s - 1000e-6).abs() < 1e-12);
         assert_eq!(r.bins.iter().map(|b| b.1).sum::<u64>(), 1000);

@@ -78,6 +78,9 @@ pub struct ExecOptions {
     /// Real time on the PC clock: the bound assumed on its drift against the card's crystal,
     /// ppm; the run stops before that much drift could cost a cycle.
     pub clock_tolerance_ppm: f64,
+    /// Real time: a missed cycle stops the run (the default: a motion must not go on with a
+    /// cycle lost). `false` counts it and goes on, for a latency test whose arm is at rest.
+    pub stop_on_missed_cycle: bool,
     /// Stop when |error counter| exceeds this (pulses); `None`: only the card's overflow stops.
     /// Default 1500, below the counter's ±2047 so the executor stops before the card faults.
     pub following_error_limit: Option<u32>,
@@ -108,6 +111,7 @@ impl Default for ExecOptions {
             pacing: Pacing::Fast,
             realtime: RealtimeOptions::default(),
             clock_tolerance_ppm: DEFAULT_CLOCK_TOLERANCE_PPM,
+            stop_on_missed_cycle: true,
             following_error_limit: Some(1500),
             settle_cycles: 40,
             position_tolerance: Some(DEFAULT_POSITION_TOLERANCE),

@@ -98,6 +98,14 @@ impl CycleTiming {
         self.elapsed_s = 0.0;
     }
 
+    /// After a counted missed cycle: the card ran out of cycles and the late load restarted
+    /// it, so its boundaries moved; estimate them (and fit the period) afresh.
+    pub(super) fn resync(&mut self) {
+        self.first = None;
+        self.boundary = None;
+        self.fit = PeriodFit::default();
+    }
+
     /// One boundary `b`, the next cycle's load having finished at `loaded`; a fault when the
     /// load came after the boundary, a boundary was missed, or the PC clock's drift could
     /// have cost a cycle.

@@ -99,7 +99,10 @@ where
         .draw()?;
     chart.draw_series(h.bins.iter().map(|&(upper, n)| {
         let x1 = us(upper);
-        Rectangle::new([(x1 * BIN_LOWER_RATIO, 0.5), (x1, n as f64)], colour.filled())
+        Rectangle::new(
+            [(x1 * BIN_LOWER_RATIO, 0.5), (x1, n as f64)],
+            colour.filled(),
+        )
     }))?;
     Ok(())
 }
