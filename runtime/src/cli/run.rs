@@ -24,7 +24,7 @@ pub const EXIT_FAULT: i32 = 3;
 pub enum Target {
     /// The simulator of card, servos and arm (fast mode).
     Sim,
-    /// The real Advantech PCL-832 through /dev/port (real time).
+    /// The real Advantech PCL-832 (real time, in step with its DDA interrupt; docs/hardware.md).
     Pcl832,
 }
 

@@ -6,7 +6,7 @@
 //! driver without `irqcontrol` answers `ENOSYS`, which means its IRQ is never masked. A `read`
 //! of 4 bytes blocks until an interrupt arrived since the last read and returns the total count
 //! (u32, native endian): a jump of more than one is a missed interrupt. pmo `poll`s first with a
-//! timeout of a few periods, so a card that stopped interrupting is an error, not a hang.
+//! timeout of three periods + 0.5 s, so a card that stopped interrupting is an error, not a hang.
 //!
 //! The emulator's interrupt line ([`super::emulated_irq`]) speaks the same protocol over a
 //! socket, so [`Interrupts`] runs unchanged against it.
@@ -180,7 +180,9 @@ impl CycleSource for Interrupts {
         if !self.started {
             return Err(CycleError::Idle);
         }
-        let timeout = self.period * 3 + Duration::from_millis(50);
+        // Generous: a host that stalled (a VM descheduled) must see its late interrupt, not
+        // take itself for a dead card; a card that really stopped moves nothing meanwhile.
+        let timeout = self.period * 3 + Duration::from_millis(500);
         let count = self
             .device
             .wait(timeout)
