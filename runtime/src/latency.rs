@@ -105,7 +105,8 @@ pub fn run(test: &LatencyTest) -> Result<LatencyResult, String> {
                 emulator
                     .interrupt_line(IrqOptions {
                         drift_ppm: 0.0,
-                        priority: test.realtime.priority,
+                        // The card is hardware: its clock preempts the loop, not the reverse.
+                        priority: test.realtime.priority.map(|p| (p + 1).min(99)),
                     })
                     .map_err(|e| format!("cannot start the emulated interrupt: {e}"))?,
             );
