@@ -89,11 +89,14 @@ pub struct Thinning<S, const C: usize> {
 impl<S: Channels<C>, const C: usize> Thinning<S, C> {
     /// A record of at most about `buckets` buckets (at least 2).
     pub fn new(buckets: usize) -> Self {
+        let buckets = buckets.max(2);
+        // Never more than `buckets` closed: recording does not allocate,
+        // which the real-time cycle loop relies on.
         Thinning {
-            closed: Vec::new(),
+            closed: Vec::with_capacity(buckets),
             open: None,
             width: 1,
-            buckets: buckets.max(2),
+            buckets,
         }
     }
 
@@ -112,17 +115,17 @@ impl<S: Channels<C>, const C: usize> Thinning<S, C> {
         }
     }
 
-    /// Halves the buckets: each absorbs its right neighbour.
+    /// Halves the buckets, in place: each absorbs its right neighbour.
     fn merge_pairs(&mut self) {
-        let mut merged = Vec::with_capacity(self.buckets);
-        let mut pairs = std::mem::take(&mut self.closed).into_iter();
-        while let Some(mut left) = pairs.next() {
-            if let Some(right) = pairs.next() {
-                left.absorb(&right);
+        let half = self.closed.len().div_ceil(2);
+        for i in 0..half {
+            let mut left = self.closed[2 * i].clone();
+            if let Some(right) = self.closed.get(2 * i + 1) {
+                left.absorb(right);
             }
-            merged.push(left);
+            self.closed[i] = left;
         }
-        self.closed = merged;
+        self.closed.truncate(half);
         self.width *= 2;
     }
 

@@ -48,17 +48,23 @@ pub(crate) enum TraceRecorder {
 impl TraceRecorder {
     /// Off, every cycle, or thinned to about `buckets` buckets of cycles,
     /// shared by the moves of `program` that start in `cycles` (the run's
-    /// program cycles; settling follows them).
+    /// program cycles; settling follows them). Every cycle is recorded into
+    /// room for `reserve` cycles (with angles if the card reports them), so
+    /// that the cycle loop does not allocate before a hold outruns the plan.
     pub fn new(
-        record: bool,
-        buckets: Option<usize>,
+        (record, buckets): (bool, Option<usize>),
         program: &PulseProgram,
         cycles: &std::ops::Range<u64>,
         settle: u32,
+        (reserve, angles): (usize, bool),
     ) -> Self {
         match (record, buckets) {
             (false, _) => TraceRecorder::Off,
-            (true, None) => TraceRecorder::Every(Traces::default()),
+            (true, None) => TraceRecorder::Every(Traces {
+                error: Vec::with_capacity(reserve),
+                joint_angles: Vec::with_capacity(if angles { reserve } else { 0 }),
+                ..Traces::default()
+            }),
             (true, Some(n)) => TraceRecorder::Thinned {
                 thinning: Box::new(Segmented::new(
                     &move_starts(program, cycles),
