@@ -207,8 +207,8 @@ pub struct Lateness {
     /// The card's clock against the PC's, ppm (positive: the card is slower), measured from
     /// its interrupts; `None` with the PC clock (nothing to measure against).
     pub drift_ppm: Option<f64>,
-    /// That drift accumulated over the last DDA span (the whole run unless a setting change
-    /// restarted the DDA), s.
+    /// That drift accumulated over the time it was fitted: the last DDA span (the whole run
+    /// unless a setting change restarted the DDA), since the last counted missed cycle, s.
     pub drift_s: Option<f64>,
     /// PC clock on a real card: the drift the run could absorb, s (half a period less the
     /// worst wake-up).

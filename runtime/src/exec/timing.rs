@@ -63,6 +63,8 @@ pub(super) struct CycleTiming {
     min_slack: f64,
     late: u64,
     elapsed_s: f64,
+    /// `elapsed_s` when the period fit started (the span's start, or the last resync).
+    fit_from_s: f64,
     drift_budget_s: Option<f64>,
 }
 
@@ -83,6 +85,7 @@ impl CycleTiming {
             min_slack: f64::INFINITY,
             late: 0,
             elapsed_s: 0.0,
+            fit_from_s: 0.0,
             drift_budget_s: None,
         }
     }
@@ -96,6 +99,7 @@ impl CycleTiming {
         self.boundary = None;
         self.fit = PeriodFit::default();
         self.elapsed_s = 0.0;
+        self.fit_from_s = 0.0;
     }
 
     /// After a counted missed cycle: the card ran out of cycles and the late load restarted
@@ -104,6 +108,7 @@ impl CycleTiming {
         self.first = None;
         self.boundary = None;
         self.fit = PeriodFit::default();
+        self.fit_from_s = self.elapsed_s;
     }
 
     /// One boundary `b`, the next cycle's load having finished at `loaded`; a fault when the
@@ -207,7 +212,7 @@ impl CycleTiming {
             wake: self.wake.report(),
             slack: self.slack.report(),
             drift_ppm,
-            drift_s: drift_ppm.map(|ppm| ppm * 1e-6 * self.elapsed_s),
+            drift_s: drift_ppm.map(|ppm| ppm * 1e-6 * (self.elapsed_s - self.fit_from_s)),
             drift_budget_s: self.drift_budget_s,
             realtime: Default::default(),
         }
