@@ -308,10 +308,8 @@ mod tests {
     use crate::reference::{fig3_path, paper_robot};
     use crate::robot::{MotionLimits, Robot};
 
-    /// A local re-solve gives exactly what a whole solve with the same
-    /// inputs gives, for a tightened stretch anywhere on the path.
-    #[test]
-    fn resolve_equals_a_whole_solve() {
+    /// fig3 sampled at 0.5 rad/s and 1 rad/s², with its caps and stops.
+    fn fig3_at_the_limits() -> (JointPath, MotionLimits, Vec<f64>) {
         let robot = Robot {
             limits: MotionLimits {
                 vmax: [0.5; 3],
@@ -320,11 +318,18 @@ mod tests {
             ..paper_robot()
         };
         let jp = JointPath::sample(&robot, &fig3_path().unwrap(), &robot.home).unwrap();
-        let limits = &robot.limits;
-        let cap = with_stops(
-            &jp,
-            super::super::limits::IntervalBounds::collocated_node_bounds(&jp, limits),
-        );
+        let bounds =
+            super::super::limits::IntervalBounds::collocated_node_bounds(&jp, &robot.limits);
+        let cap = with_stops(&jp, bounds);
+        (jp, robot.limits, cap)
+    }
+
+    /// A local re-solve gives exactly what a whole solve with the same
+    /// inputs gives, for a tightened stretch anywhere on the path.
+    #[test]
+    fn resolve_equals_a_whole_solve() {
+        let (jp, limits, cap) = fig3_at_the_limits();
+        let limits = &limits;
         let n = jp.intervals();
         for (first, last, factor) in [(10, 14, 0.9), (n / 2, n / 2 + 3, 0.7), (n - 6, n - 1, 0.95)]
         {
@@ -344,19 +349,8 @@ mod tests {
     /// of excesses far apart does) give exactly the whole solve.
     #[test]
     fn resolving_disjoint_stretches_one_by_one_equals_a_whole_solve() {
-        let robot = Robot {
-            limits: MotionLimits {
-                vmax: [0.5; 3],
-                amax: [Some(1.0); 3],
-            },
-            ..paper_robot()
-        };
-        let jp = JointPath::sample(&robot, &fig3_path().unwrap(), &robot.home).unwrap();
-        let limits = &robot.limits;
-        let cap = with_stops(
-            &jp,
-            super::super::limits::IntervalBounds::collocated_node_bounds(&jp, limits),
-        );
+        let (jp, limits, cap) = fig3_at_the_limits();
+        let limits = &limits;
         let n = jp.intervals();
         let stretches = [(n / 5, n / 5 + 4), (n / 2, n / 2 + 2), (n - 9, n - 3)];
         let mut scale = vec![1.0; n];
