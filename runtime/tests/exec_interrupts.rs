@@ -114,16 +114,21 @@ fn every_cycle_is_loaded_exactly_once_and_in_order() {
     assert!(l.slack.max_s <= report.period_s * 1.01, "{:?}", l.slack);
 }
 
-#[test]
-fn a_late_load_is_detected_and_stops_the_run_safely() {
-    let program = constant_pulses_program(fig3_header(8), FIG3_START, 5, 20);
-    // After cycle 3 the host stalls for 1.5 periods: the card runs out of latched cycles.
-    let stall = CycleObserver(Arc::new(|info| {
+/// An observer that stalls the host for 1.5 periods after cycle 3: the card
+/// runs out of latched cycles.
+fn stall_after_cycle_3() -> CycleObserver {
+    CycleObserver(Arc::new(|info| {
         if info.index == 3 {
             std::thread::sleep(Duration::from_millis(22));
         }
         CycleControl::Continue
-    }));
+    }))
+}
+
+#[test]
+fn a_late_load_is_detected_and_stops_the_run_safely() {
+    let program = constant_pulses_program(fig3_header(8), FIG3_START, 5, 20);
+    let stall = stall_after_cycle_3();
     let options = ExecOptions {
         observer: Some(stall),
         ..real_time()
@@ -144,12 +149,7 @@ fn a_late_load_is_detected_and_stops_the_run_safely() {
 #[test]
 fn a_latency_test_counts_a_late_load_and_goes_on() {
     let program = constant_pulses_program(fig3_header(8), FIG3_START, 0, 20);
-    let stall = CycleObserver(Arc::new(|info| {
-        if info.index == 3 {
-            std::thread::sleep(Duration::from_millis(22));
-        }
-        CycleControl::Continue
-    }));
+    let stall = stall_after_cycle_3();
     let options = ExecOptions {
         observer: Some(stall),
         stop_on_missed_cycle: false,
