@@ -1,8 +1,9 @@
 //! A path sampled in joint space: the inverse kinematics of every sample.
 //!
-//! The planners work on this, never on the geometry: between two samples the
-//! joints are interpolated linearly, so the slope on an interval is exactly
-//! Δθ/Δλ, the quantity of the paper's eq (24).
+//! The planners work on this, never on the geometry. Between two samples the
+//! joints follow a cubic through them with the tangents of
+//! [`JointPath::slope_on`]; the DDA instants are sampled on it, and the
+//! planners bound its θ' and θ'' ([`JointPath::interval_ends`]).
 
 use crate::error::Located;
 use crate::geometry::{Path, Point};
@@ -11,6 +12,53 @@ use crate::robot::{Choice, Robot, Workspace};
 
 /// (dθ/dλ, d²θ/dλ²) of the three joints at a sample.
 pub type Derivatives = ([f64; 3], [f64; 3]);
+
+/// dθ/dλ at each sample of a window of m + 1 equally spaced samples
+/// (m = 1…4; row: the sample's place in the window) from the polynomial
+/// through them: weights over a common denominator (times the spacing).
+type Stencil = ([[f64; 5]; 5], f64);
+const SLOPE_STENCILS: [Stencil; 4] = [
+    (
+        [
+            [-1.0, 1.0, 0.0, 0.0, 0.0],
+            [-1.0, 1.0, 0.0, 0.0, 0.0],
+            [0.0; 5],
+            [0.0; 5],
+            [0.0; 5],
+        ],
+        1.0,
+    ),
+    (
+        [
+            [-3.0, 4.0, -1.0, 0.0, 0.0],
+            [-1.0, 0.0, 1.0, 0.0, 0.0],
+            [1.0, -4.0, 3.0, 0.0, 0.0],
+            [0.0; 5],
+            [0.0; 5],
+        ],
+        2.0,
+    ),
+    (
+        [
+            [-11.0, 18.0, -9.0, 2.0, 0.0],
+            [-2.0, -3.0, 6.0, -1.0, 0.0],
+            [1.0, -6.0, 3.0, 2.0, 0.0],
+            [-2.0, 9.0, -18.0, 11.0, 0.0],
+            [0.0; 5],
+        ],
+        6.0,
+    ),
+    (
+        [
+            [-25.0, 48.0, -36.0, 16.0, -3.0],
+            [-3.0, -10.0, 18.0, -6.0, 1.0],
+            [1.0, -8.0, 0.0, 8.0, -1.0],
+            [-1.0, 6.0, -18.0, 10.0, 3.0],
+            [3.0, -16.0, 36.0, -48.0, 25.0],
+        ],
+        12.0,
+    ),
+];
 
 /// Joint angles θ1–θ3 at samples along a path.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -50,50 +98,37 @@ impl JointPath {
         [d[0] / l, d[1] / l, d[2] / l]
     }
 
-    /// dθ/dλ and d²θ/dλ² at sample `i`, from the slopes of the neighbouring
-    /// intervals (second-order accurate on a non-uniform grid; one-sided at the
-    /// ends, where the second derivative is that of the nearest inner sample).
+    /// dθ/dλ and d²θ/dλ² at sample `i`: the slope of [`Self::slope_on`]
+    /// and θ'' from the slopes of the neighbouring intervals (second-order
+    /// accurate on a non-uniform grid; at the ends that of the nearest inner
+    /// sample).
     pub fn derivatives_at(&self, i: usize) -> Derivatives {
         let n = self.intervals();
         if n == 0 {
             return ([0.0; 3], [0.0; 3]);
         }
+        let first = self.slope_on(i, self.segment[i.min(n - 1)]);
         if n == 1 {
-            return (self.slope(0), [0.0; 3]);
+            return (first, [0.0; 3]);
         }
         let inner = i.clamp(1, n - 1);
         let (h0, h1) = (self.interval_length(inner - 1), self.interval_length(inner));
         let (s0, s1) = (self.slope(inner - 1), self.slope(inner));
-        let mut first = [0.0; 3];
-        let mut second = [0.0; 3];
-        for j in 0..3 {
-            second[j] = 2.0 * (s1[j] - s0[j]) / (h0 + h1);
-            first[j] = if i == 0 {
-                s0[j]
-            } else if i == n {
-                s1[j]
-            } else {
-                (h1 * s0[j] + h0 * s1[j]) / (h0 + h1)
-            };
-        }
-        (first, second)
+        (first, [0, 1, 2].map(|j| 2.0 * (s1[j] - s0[j]) / (h0 + h1)))
     }
 
     /// dθ/dλ on each side of sample `i` where the joint path is not smooth
-    /// there: both sides of a corner, the inner side of an end. Each is the
-    /// side's slope carried to the sample with that side's second
-    /// derivative (second-order accurate, where the slope alone is first).
-    /// Empty at a smooth inner sample, where [`Self::derivatives_at`] holds.
+    /// there: both sides of a corner, the inner side of an end, each that
+    /// side's own [`Self::slope_on`]. Empty at a smooth inner sample, where
+    /// [`Self::derivatives_at`] holds.
     pub fn one_sided_derivatives(&self, i: usize) -> Vec<[f64; 3]> {
         let n = self.intervals();
         if n == 0 || (i != 0 && i != n && !self.is_corner(i)) {
             return Vec::new();
         }
-        [self.incoming(i), self.outgoing(i)]
-            .into_iter()
-            .flatten()
-            .map(|(d1, _)| d1)
-            .collect()
+        let before = (i > 0).then(|| self.slope_on(i, self.segment[i - 1]));
+        let after = (i < n).then(|| self.slope_on(i, self.segment[i]));
+        before.into_iter().chain(after).collect()
     }
 
     /// Whether sample `i` is where one segment meets the next: the path's
@@ -106,89 +141,117 @@ impl JointPath {
         self.corners.binary_search(&i).is_ok()
     }
 
-    /// θ'' from the slopes of intervals `a` and `a + 1`.
-    fn curvature(&self, a: usize) -> [f64; 3] {
-        let (sa, sb) = (self.slope(a), self.slope(a + 1));
-        let h = self.interval_length(a) + self.interval_length(a + 1);
-        [0, 1, 2].map(|j| 2.0 * (sb[j] - sa[j]) / h)
+    /// Whether sample `j` lies on segment `s`: its own, or the end of `s`
+    /// where the next one begins.
+    fn on_segment(&self, j: usize, s: usize) -> bool {
+        self.segment[j] == s || (j > 0 && self.segment[j - 1] == s)
     }
 
-    /// Whether sample `m` is inside one smooth stretch: an inner sample that
-    /// is neither a corner nor where two segments meet, so that the
-    /// curvature there belongs to one side.
-    fn is_smooth(&self, m: usize) -> bool {
-        m >= 1 && m < self.intervals() && !self.is_corner(m) && !self.is_boundary(m)
-    }
-
-    /// (θ', θ'') at sample `i` seen from the interval before it alone; `None`
-    /// at the start. See [`Self::carried`].
-    pub fn incoming(&self, i: usize) -> Option<Derivatives> {
-        let k = i.checked_sub(1)?;
-        let near = (k >= 1 && self.is_smooth(k)).then(|| self.curvature(k - 1));
-        let far = (k >= 2 && self.is_smooth(k - 1)).then(|| self.curvature(k - 2));
-        let between = k.checked_sub(1).map_or(1.0, |m| self.interval_length(m));
-        Some(self.carried(k, near, far, between, 1.0))
-    }
-
-    /// (θ', θ'') at sample `i` seen from the interval after it alone; `None`
-    /// at the end. See [`Self::carried`].
-    pub fn outgoing(&self, i: usize) -> Option<Derivatives> {
-        let n = self.intervals();
-        if i >= n {
-            return None;
+    /// dθ/dλ at sample `i` along segment `s` (one it begins, ends or lies
+    /// on): the derivative of the polynomial through the five samples of
+    /// `s` nearest to it (all of them on a shorter segment), one-sided at
+    /// the segment's ends. A stencil never reaches across a boundary, where
+    /// the joints' curvature may jump. Any spacing is exact for polynomials
+    /// of degree four (a goto's nodes are not equally spaced).
+    ///
+    /// These are the tangents of the cubic the DDA instants follow
+    /// ([`Self::interpolate`]), so their accuracy is that of its θ'' at the
+    /// samples. With the central difference of two slopes (error h²θ'''/6)
+    /// the cubic's θ'' jumped by about 2hθ''' at every sample, 15 % of θ''
+    /// on a 3 mm blend arc sampled at 0.5 mm: the planner either ignored
+    /// that and then retimed many rounds at the DDA instants, or paid for it
+    /// in time. With O(h⁴) tangents the jump is O(h²).
+    pub fn slope_on(&self, i: usize, s: usize) -> [f64; 3] {
+        let last = self.intervals();
+        // Most samples: two on each side on `s`, equally spaced (the
+        // central stencil; the general weights below are three times dearer).
+        if i >= 2 && i + 2 <= last && self.segment[i - 2] == s && self.segment[i + 1] == s {
+            let l = &self.lambda;
+            let h = (l[i + 2] - l[i - 2]) / 4.0;
+            if (i - 2..i + 2).all(|t| (l[t + 1] - l[t] - h).abs() <= 1e-9 * h) {
+                let (q, scale) = (&self.q, 1.0 / (12.0 * h));
+                let mut slope = [0.0; 3];
+                for (j, d) in slope.iter_mut().enumerate() {
+                    *d =
+                        (q[i - 2][j] - 8.0 * q[i - 1][j] + 8.0 * q[i + 1][j] - q[i + 2][j]) * scale;
+                }
+                return slope;
+            }
         }
-        let near = self.is_smooth(i + 1).then(|| self.curvature(i));
-        let far = self.is_smooth(i + 2).then(|| self.curvature(i + 1));
-        let between = if i + 1 < n {
-            self.interval_length(i + 1)
-        } else {
-            1.0
-        };
-        Some(self.carried(i, near, far, between, -1.0))
+        let mut lo = i;
+        while lo + 4 > i && lo > 0 && self.segment[lo - 1] == s {
+            lo -= 1;
+        }
+        let mut hi = i;
+        while hi < i + 4 && hi < last && self.on_segment(hi + 1, s) {
+            hi += 1;
+        }
+        let a = i
+            .saturating_sub(2)
+            .max(lo)
+            .min(hi.saturating_sub(4).max(lo));
+        let b = (a + 4).min(hi);
+        let (l, q) = (&self.lambda, &self.q);
+        let h = (l[b] - l[a]) / (b - a).max(1) as f64;
+        let mut slope = [0.0; 3];
+        if b > a && (a..b).all(|t| (l[t + 1] - l[t] - h).abs() <= 1e-9 * h) {
+            let (rows, denominator) = &SLOPE_STENCILS[b - a - 1];
+            for (t, w) in (a..=b).zip(rows[i - a]) {
+                for (d, q) in slope.iter_mut().zip(q[t]) {
+                    *d += w * q / (denominator * h);
+                }
+            }
+            return slope;
+        }
+        // Unequal spacing: the derivative at λ_i of the Lagrange polynomial
+        // through the window.
+        let window = a..=b;
+        for t in window.clone() {
+            let w = if t == i {
+                window
+                    .clone()
+                    .filter(|&m| m != i)
+                    .map(|m| 1.0 / (l[i] - l[m]))
+                    .sum()
+            } else {
+                let up: f64 = window
+                    .clone()
+                    .filter(|&m| m != i && m != t)
+                    .map(|m| l[i] - l[m])
+                    .product();
+                let down: f64 = window
+                    .clone()
+                    .filter(|&m| m != t)
+                    .map(|m| l[t] - l[m])
+                    .product();
+                up / down
+            };
+            for (d, q) in slope.iter_mut().zip(q[t]) {
+                *d += w * q;
+            }
+        }
+        slope
     }
 
-    /// Interval `k`'s slope carried to its end (`sign` +1) or its start
-    /// (−1), with θ'' extrapolated from the side's inner samples: `near`
-    /// (the curvature at the sample next to that end, if smooth) and `far`
-    /// (at the one after it, `between` metres further in). With θ'' from
-    /// `near` alone, θ' is second-order accurate but θ'' is off by hθ''',
-    /// which on a 28 mm blend arc sampled at 0.14 mm let the acceleration
-    /// where it meets a line exceed its limit by 1.3 % between samples
-    /// (found against toppra's spline, issue 12). With θ''' from `near` and
-    /// `far`, θ' is third-order and θ'' second-order accurate.
-    fn carried(
-        &self,
-        k: usize,
-        near: Option<[f64; 3]>,
-        far: Option<[f64; 3]>,
-        between: f64,
-        sign: f64,
-    ) -> Derivatives {
-        let c = near.unwrap_or([0.0; 3]);
-        // dθ''/dλ towards the end, per metre.
-        let growth = match (near, far) {
-            (Some(a), Some(b)) => [0, 1, 2].map(|j| (a[j] - b[j]) / between),
-            _ => [0.0; 3],
-        };
-        let (s, h) = (self.slope(k), self.interval_length(k));
-        (
-            [0, 1, 2].map(|j| s[j] + sign * (0.5 * h * c[j] + h * h * growth[j] / 3.0)),
-            [0, 1, 2].map(|j| c[j] + h * growth[j]),
-        )
-    }
-
-    /// (θ', θ'') at the start and at the end of interval `k`: each side's
-    /// own where the joint path is not smooth (a corner, or where segments
-    /// meet and the curvature may jump), else the sample's. A finite
-    /// difference across such a sample would average the two sides and let
-    /// the tighter one exceed its limit.
+    /// (θ', θ'') at the start and at the end of interval `k`, of the cubic
+    /// the DDA instants follow on it ([`Self::interpolate`]): the planners
+    /// bound exactly what the card is sent at the samples. The tangents are
+    /// those of the interval's own segment, so where segments meet (a
+    /// corner, or a jump in curvature) each side keeps its own.
     pub fn interval_ends(&self, k: usize) -> (Derivatives, Derivatives) {
-        let rough = |i: usize| self.is_corner(i) || self.is_boundary(i);
-        let start = rough(k).then(|| self.outgoing(k)).flatten();
-        let end = rough(k + 1).then(|| self.incoming(k + 1)).flatten();
+        let s = self.segment[k];
+        let (ma, mb) = (self.slope_on(k, s), self.slope_on(k + 1, s));
+        let chord = self.slope(k);
+        let h = self.interval_length(k);
         (
-            start.unwrap_or_else(|| self.derivatives_at(k)),
-            end.unwrap_or_else(|| self.derivatives_at(k + 1)),
+            (
+                ma,
+                [0, 1, 2].map(|j| (6.0 * chord[j] - 4.0 * ma[j] - 2.0 * mb[j]) / h),
+            ),
+            (
+                mb,
+                [0, 1, 2].map(|j| (2.0 * ma[j] + 4.0 * mb[j] - 6.0 * chord[j]) / h),
+            ),
         )
     }
 
@@ -201,7 +264,8 @@ impl JointPath {
     pub fn interpolate(&self, k: usize, f: f64) -> [f64; 3] {
         let (a, b) = (self.q[k], self.q[k + 1]);
         let h = self.interval_length(k);
-        let ((ma, _), (mb, _)) = self.interval_ends(k);
+        let seg = self.segment[k];
+        let (ma, mb) = (self.slope_on(k, seg), self.slope_on(k + 1, seg));
         let (f2, f3) = (f * f, f * f * f);
         let (h00, h10, h01, h11) = (
             2.0 * f3 - 3.0 * f2 + 1.0,

@@ -2,11 +2,11 @@
 //! DDA instants have finite-difference velocity and acceleration within the
 //! limits, for every profile that bounds them.
 //!
-//! The planners keep the limits on their grid of path samples; the card gets
-//! the motion sampled at its own cycles, linearly between path samples. The
-//! two differ by a little (the grid's θ″ is a finite difference, a DDA cycle
-//! spans several intervals), enough to exceed an acceleration limit by about
-//! 1 % on a tight arc. So every move is checked at its DDA instants, and
+//! The planners keep the limits at their grid of path samples; the card gets
+//! the motion sampled at its own cycles, on the cubic between path samples.
+//! The two differ by a little (between samples θ̈ is not linear in λ, a DDA
+//! cycle spans several intervals), enough to exceed an acceleration limit on
+//! a tight arc sampled coarsely. So every move is checked at its DDA instants, and
 //! where it exceeds a bound it is slowed there ([`super::PlannedMove::retime`])
 //! and checked again — never only reported.
 
