@@ -11,19 +11,21 @@ pub fn repo() -> PathBuf {
 }
 
 /// The target folder this test binary was built into, holding `libpmo.so`.
-/// `cargo test` builds the library as an rlib only, so the shared library is
-/// built here when it is missing (cargo releases its lock while tests run).
+/// `cargo test` does not put the shared library there (it builds it under
+/// `deps/` at most), so it is built here every time, in the test binary's
+/// profile: a copy left by an earlier build would be tested against today's
+/// Rust figures (cargo releases its lock while tests run, and an up-to-date
+/// build is a no-op).
 pub fn lib_dir() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
     let dir = exe.parent().and_then(Path::parent).unwrap().to_path_buf();
-    if !dir.join("libpmo.so").exists() {
-        let status = Command::new(env!("CARGO"))
-            .args(["build", "-p", "pmo-capi", "--lib"])
-            .current_dir(repo())
-            .status()
-            .expect("cargo runs");
-        assert!(status.success(), "cargo build -p pmo-capi failed");
+    let mut build = Command::new(env!("CARGO"));
+    build.args(["build", "-p", "pmo-capi", "--lib"]);
+    if dir.file_name().is_some_and(|n| n == "release") {
+        build.arg("--release");
     }
+    let status = build.current_dir(repo()).status().expect("cargo runs");
+    assert!(status.success(), "cargo build -p pmo-capi failed");
     assert!(
         dir.join("libpmo.so").exists(),
         "no libpmo.so in {}",
