@@ -6,9 +6,10 @@
 //! `cargo bench -p pmo-runtime --bench scaling` (whole processes of the
 //! release `pmo`; a run over 120 s is stopped and shown as such).
 
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
+#[path = "common/process.rs"]
+mod process;
 #[path = "common/scripts.rs"]
 mod scripts;
 use scripts::{HEADER, scripted_path};
@@ -32,45 +33,16 @@ fn scripts(n: u64) -> Vec<(&'static str, String)> {
     ]
 }
 
-/// Runs `pmo check` on `source`: wall time and peak RSS (MB), or `None` on timeout.
-fn measure(source: &str, limit: Duration) -> Option<(f64, f64)> {
-    let dir = std::env::temp_dir().join(format!("pmo-scaling-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).ok()?;
-    let file = dir.join("s.pmo");
-    std::fs::write(&file, source).ok()?;
-    let t = Instant::now();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_pmo"))
-        .args([
-            "check",
-            "--max-operations",
-            "0",
-            "--timeout",
-            "0",
-            "--max-memory",
-            "0",
-        ])
-        .arg(&file)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .ok()?;
-    let pid = child.id() as libc::pid_t;
-    loop {
-        let mut status = 0;
-        // SAFETY: plain FFI call with valid pointers to locals.
-        let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-        let r = unsafe { libc::wait4(pid, &mut status, libc::WNOHANG, &mut usage) };
-        if r == pid {
-            return Some((t.elapsed().as_secs_f64(), usage.ru_maxrss as f64 / 1024.0));
-        }
-        if r < 0 || t.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            return None;
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
+/// `pmo check` without the sandbox's limits: the bench measures the engine.
+const CHECK: [&str; 7] = [
+    "check",
+    "--max-operations",
+    "0",
+    "--timeout",
+    "0",
+    "--max-memory",
+    "0",
+];
 
 fn main() {
     // `cargo bench` passes `--bench`; a filter word picks cases.
@@ -88,7 +60,7 @@ fn main() {
             if !filter.is_empty() && !filter.iter().any(|f| case.contains(f.as_str())) {
                 continue;
             }
-            match measure(&source, Duration::from_secs(120)) {
+            match process::measure(&CHECK, &source, Duration::from_secs(120)) {
                 Some((s, mb)) => println!("{case:<18} {n:>9} {s:>10.3} {mb:>10.1}"),
                 None => println!("{case:<18} {n:>9} {:>10} {:>10}", "> 120", "-"),
             }
