@@ -233,6 +233,9 @@ codes! {
     PROGRAM_TOO_LONG = "E0708" "program-too-long" Error,
         "the program would run {0} DDA cycles ({1}), more than the limit of {2}",
         help "a program lasts at most {3} at this DDA period: shorten the wait, speed up the move, or split the work into several programs";
+    MOVE_TOO_LARGE = "E0709" "move-too-large" Error,
+        "the move plans {0} path samples, about {1} of memory, more than the limit of {2}",
+        help "a coarser `resolution` makes fewer samples (one every resolution along the path), so does splitting the path into several moves; or raise the limit (`--max-memory MB`, 0 for none)";
 
     // E08xx card and pulses (runtime)
     PULSES_OVER_MAX = "E0801" "pulses-over-max" Error,

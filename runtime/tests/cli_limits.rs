@@ -161,3 +161,93 @@ goto (433 mm, 440 mm);";
     let (code, _, _) = pmo(&["run", "--position-tolerance", "5000"], script);
     assert_eq!(code, 2);
 }
+
+/// A zigzag of `legs` 400 mm lines at `resolution`, moved along with `profile`.
+fn zigzag(legs: usize, resolution: &str, extra: &str) -> String {
+    format!(
+        "robot puma560 {{ resolution {resolution}; joint 2 {{ amax 1 rad/s^2; }} joint 3 {{ amax 1 rad/s^2; }} }}
+path p {{
+    from (350 mm, 100 mm);
+    for i in 0..{legs} {{ line to (if i % 2 == 0 {{ 750 mm }} else {{ 350 mm }}, 100 mm + (i + 1) * 1 mm); }}
+}}
+goto p.start;
+move p time_optimal{extra};
+"
+    )
+}
+
+/// Peak resident memory of `pmo check` on `script` with `args`, MB, and its
+/// exit code and standard error.
+// The child is reaped by `wait4`, which alone gives its peak memory.
+#[allow(clippy::zombie_processes)]
+fn peak_of_check(args: &[&str], script: &str) -> (f64, i32, String) {
+    use std::io::Read;
+    let dir = std::env::temp_dir().join(format!("pmo-limits-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let n = SCRIPTS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let file = dir.join(format!("s{n}.pmo"));
+    std::fs::write(&file, script).unwrap();
+    let mut child = common::pmo_command()
+        .arg("check")
+        .args(args)
+        .arg(&file)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    let mut status = 0;
+    // SAFETY: plain FFI call with valid pointers to locals, on our own child.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    let pid = child.id() as libc::pid_t;
+    assert_eq!(unsafe { libc::wait4(pid, &mut status, 0, &mut usage) }, pid);
+    let code = if libc::WIFEXITED(status) {
+        libc::WEXITSTATUS(status)
+    } else {
+        -1
+    };
+    (usage.ru_maxrss as f64 / 1024.0, code, err)
+}
+
+#[test]
+fn a_move_is_refused_before_it_outgrows_the_memory_limit() {
+    // 10⁷ samples (25 legs of 400 mm at 1 µm) would hold 1.3 GB while
+    // planned; the 256 MB limit used to be checked only after the move.
+    for extra in ["", " blend 0.5 mm"] {
+        let (peak, code, err) = peak_of_check(&[], &zigzag(25, "0.001 mm", extra));
+        assert_eq!(code, 1, "{extra}: {err}");
+        assert!(
+            err.contains("E0709") && err.contains("more than the limit of 256 MB"),
+            "{extra}: {err}"
+        );
+        assert!(peak < 100.0, "{extra}: {peak} MB before the refusal");
+    }
+    // The budget follows `--max-memory`: 10⁴ samples need about 1.3 MB.
+    let small = zigzag(5, "0.2 mm", "");
+    let (code, _, err) = pmo(&["check", "--max-memory", "1"], &small);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("E0709") && err.contains("1 MB"), "{err}");
+    let (code, _, err) = pmo(&["check", "--max-memory", "8"], &small);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn an_embedding_host_gets_the_same_memory_bound() {
+    use pmo_runtime::compile::{CompileOptions, compile};
+    use pmo_runtime::engine::Limits;
+    let options = CompileOptions {
+        limits: Some(Limits {
+            max_memory: 1 << 20,
+            ..Limits::default()
+        }),
+        ..CompileOptions::default()
+    };
+    let err = compile(&zigzag(5, "0.2 mm", ""), &options).unwrap_err();
+    assert!(format!("{err:?}").contains("E0709"), "{err:?}");
+}

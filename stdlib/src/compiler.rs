@@ -41,6 +41,14 @@ pub struct CardSetup {
 /// tiny `vmax`) can exhaust memory.
 pub const MAX_CYCLES: u64 = 4_000_000;
 
+/// Heap bytes a move's planning holds per path sample at its peak, for
+/// [`MotionCompiler::set_memory_budget`]: the joint path (θ, λ, segment),
+/// the planner's passes (caps, controllable set, x, scales) and the time
+/// law. Measured by `runtime/benches/samples.rs`: 135–150 bytes of peak
+/// resident memory per sample at 10⁶–10⁷ samples, the process's own
+/// 12 MB included.
+pub const PLANNING_BYTES_PER_SAMPLE: usize = 128;
+
 /// Distance between the robot's wrist centre and a path's start below which
 /// the move may begin there, metres.
 const START_TOLERANCE: f64 = 1e-5;
@@ -52,6 +60,9 @@ const START_TOLERANCE: f64 = 1e-5;
 #[derive(Clone)]
 pub struct MotionCompiler {
     robot: Robot,
+    /// Bytes one move's planning may hold, checked before anything per
+    /// sample is allocated (`None`: no bound).
+    memory_budget: Option<usize>,
     /// The card settings in force (the header's plus the changes so far).
     card: CardSetup,
     dynamics: Puma560Dynamics,
@@ -108,7 +119,17 @@ impl MotionCompiler {
             dynamics: Puma560Dynamics::default(),
             clock,
             encoder,
+            memory_budget: None,
         })
+    }
+
+    /// Bounds the memory one move's planning may hold (`None`: no bound): a
+    /// move whose samples would need more is refused before they are made.
+    /// A sandbox's memory limit is only checked between script operations,
+    /// and a move is one operation: a 10⁷-sample move under a 256 MB limit
+    /// took 1.3 GB.
+    pub fn set_memory_budget(&mut self, bytes: Option<usize>) {
+        self.memory_budget = bytes;
     }
 
     pub fn robot(&self) -> &Robot {
@@ -177,6 +198,7 @@ impl MotionCompiler {
             }
             e
         };
+        self.check_memory(path)?;
         let joints = JointPath::sample(&self.robot, path, &self.q).map_err(relocate)?;
         let kind = profile.kind();
         let mut planned =
@@ -313,6 +335,27 @@ impl MotionCompiler {
             cut_short: false,
         });
         Ok(self.program.moves.last().expect("just pushed"))
+    }
+
+    /// Refuses a move along `path` whose planning would hold more than the
+    /// memory budget, before any sample is made.
+    fn check_memory(&self, path: &Path) -> Result<(), Located> {
+        let Some(budget) = self.memory_budget else {
+            return Ok(());
+        };
+        let samples = path
+            .sample_count(self.robot.resolution)
+            .map_err(|e| Located::at(e, 0, 0.0))?;
+        let bytes = samples.saturating_mul(PLANNING_BYTES_PER_SAMPLE);
+        if bytes <= budget {
+            return Ok(());
+        }
+        Err(ProfileError::TooLarge {
+            samples,
+            bytes,
+            budget,
+        }
+        .into())
     }
 
     /// Refuses a move of `duration` seconds that would take the program past

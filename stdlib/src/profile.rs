@@ -214,6 +214,17 @@ pub enum ProfileError {
         period: f64,
     },
     #[error(
+        "the move plans {samples} path samples, about {} MB, more than the memory limit of {} MB",
+        bytes.div_ceil(1 << 20), budget >> 20
+    )]
+    TooLarge {
+        samples: usize,
+        /// Bytes its planning would hold at peak (estimated).
+        bytes: usize,
+        /// Bytes a move may hold.
+        budget: usize,
+    },
+    #[error(
         "at λ = {:.3} mm joint {joint} would exceed its limit {ratio:.6}× on the DDA cycles even after retiming",
         lambda * 1e3
     )]

@@ -6,6 +6,7 @@
 //! `try`/`catch` sees it like any thrown value, and [`ScriptError::from_rhai`]
 //! finds it again under Rhai's call-stack wrappers.
 
+use super::budget::mib;
 use pmo_lang::codes::{self, ErrorCode};
 use pmo_stdlib::error::{Located, MotionError};
 use pmo_stdlib::geometry::GeometryError;
@@ -274,6 +275,14 @@ impl ScriptError {
                         &format!("{} cycles", grouped(*limit)),
                         &duration(*limit as f64 * period),
                     ],
+                ),
+                ProfileError::TooLarge {
+                    samples,
+                    bytes,
+                    budget,
+                } => ScriptError::new(
+                    &codes::MOVE_TOO_LARGE,
+                    &[&grouped(*samples as u64), &mib(*bytes), &mib(*budget)],
                 ),
                 ProfileError::LimitNotKept { .. } => ScriptError::new(
                     &codes::INFEASIBLE_PROFILE,

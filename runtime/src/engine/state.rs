@@ -35,6 +35,9 @@ pub struct MotionState {
     /// in order (−1 for a move made outside a statement): what an editor
     /// shows a move's duration against.
     pub origins: Vec<i64>,
+    /// Bytes a move's planning may hold: the sandbox's memory limit (0: no
+    /// bound), which Rhai's operation hook cannot check inside one move.
+    pub memory_budget: usize,
 }
 
 impl Default for MotionState {
@@ -51,6 +54,7 @@ impl Default for MotionState {
             compiler: None,
             sim: crate::sim::SimParams::default(),
             origins: Vec::new(),
+            memory_budget: 0,
         }
     }
 }
@@ -67,6 +71,7 @@ impl MotionState {
             compiler: None,
             sim: self.sim.clone(),
             origins: self.origins.clone(),
+            memory_budget: self.memory_budget,
         }
     }
 
@@ -102,9 +107,11 @@ impl MotionState {
     /// later, it takes the settings changed since the last move (a gain, the
     /// DDA period, the joint limits), recorded at the cycle they apply from.
     pub(crate) fn compiler(&mut self) -> Result<&mut MotionCompiler, ScriptError> {
+        let budget = (self.memory_budget > 0).then_some(self.memory_budget);
         if let Some(c) = self.compiler.as_mut() {
             c.apply_settings(&self.robot, &self.card)
                 .map_err(|e| ScriptError::motion(&e.error))?;
+            c.set_memory_budget(budget);
         } else {
             let mut robot = self.robot.clone();
             robot.workspace = if self.in_space() {
@@ -112,8 +119,9 @@ impl MotionState {
             } else {
                 Workspace::Plane
             };
-            let compiler = MotionCompiler::new(robot, self.card.clone())
+            let mut compiler = MotionCompiler::new(robot, self.card.clone())
                 .map_err(|e| ScriptError::motion(&e.error))?;
+            compiler.set_memory_budget(budget);
             self.compiler = Some(compiler);
         }
         self.compiler
@@ -173,6 +181,7 @@ impl StateHandle {
                 .help("a speed law only computes the path speed from s; move other statements out of the closure"));
             }
         };
+        guard.memory_budget = handle.1.max_memory;
         f(&mut guard)
     }
 

@@ -6,9 +6,11 @@ use nalgebra::Vector3;
 use super::{CORNER_ANGLE, GeometryError, MAX_COORDINATE, Point, Segment, TOLERANCE};
 
 /// The most samples [`Path::sample`] and [`Path::sample_points`] produce
-/// (10⁷, some 400 MB of points): a smaller step is an error rather than an
-/// allocation that takes the machine down.
-pub const MAX_SAMPLES: usize = 10_000_000;
+/// (10⁸: a 50 km path at 0.5 mm): a smaller step is an error rather than an
+/// allocation that takes the machine down. A move is also bounded by the
+/// memory its planning may hold ([`crate::compiler::MotionCompiler::set_memory_budget`]),
+/// checked on the count before any sample is made.
+pub const MAX_SAMPLES: usize = 100_000_000;
 
 /// Segments joined end to start, with λ = arc length from the path's start.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -268,6 +270,12 @@ impl Path {
         }
         let n = self.segments.len();
         emit(self.length(), n - 1, self.segments[n - 1].length());
+    }
+
+    /// How many samples [`Self::sample`] gives at `step`, without making
+    /// them (an error above [`MAX_SAMPLES`]).
+    pub fn sample_count(&self, step: f64) -> Result<usize, GeometryError> {
+        self.plan(step)
     }
 
     /// λ values for sampling at `step`: every segment boundary exactly (the
