@@ -129,18 +129,8 @@ impl Card {
 
     /// Waits up to `timeout` for the reader's enable.
     fn poll_reader(&mut self, timeout: Duration) -> io::Result<()> {
-        let mut pfd = libc::pollfd {
-            fd: self.kernel.as_raw_fd(),
-            events: libc::POLLIN,
-            revents: 0,
-        };
-        let ts = libc::timespec {
-            tv_sec: timeout.as_secs() as libc::time_t,
-            tv_nsec: timeout.subsec_nanos() as libc::c_long,
-        };
-        // SAFETY: one valid pollfd, a valid timespec, no signal mask.
-        let rc = unsafe { libc::ppoll(&mut pfd, 1, &ts, std::ptr::null()) };
-        if rc <= 0 {
+        // An error is as good as no enable: the caller polls again.
+        if !super::poll::readable(self.kernel.as_raw_fd(), timeout).unwrap_or(false) {
             return Ok(());
         }
         let mut word = [0u8; 4];

@@ -13,6 +13,7 @@ pub mod emulated_irq;
 pub mod emulator;
 pub mod host;
 pub mod ioperm;
+mod poll;
 pub mod port;
 pub mod regs;
 pub mod uio;

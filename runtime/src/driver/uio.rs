@@ -101,28 +101,8 @@ impl UioDevice {
 
     /// Waits up to `timeout` for an interrupt; its total count, or `None` when none came.
     pub fn wait(&mut self, timeout: Duration) -> io::Result<Option<u32>> {
-        let mut pfd = libc::pollfd {
-            fd: self.file.as_raw_fd(),
-            events: libc::POLLIN,
-            revents: 0,
-        };
-        let ts = libc::timespec {
-            tv_sec: timeout.as_secs() as libc::time_t,
-            tv_nsec: timeout.subsec_nanos() as libc::c_long,
-        };
-        loop {
-            // SAFETY: one valid pollfd, a valid timespec, no signal mask.
-            let rc = unsafe { libc::ppoll(&mut pfd, 1, &ts, std::ptr::null()) };
-            match rc {
-                0 => return Ok(None),
-                n if n > 0 => break,
-                _ => {
-                    let e = io::Error::last_os_error();
-                    if e.kind() != io::ErrorKind::Interrupted {
-                        return Err(e);
-                    }
-                }
-            }
+        if !super::poll::readable(self.file.as_raw_fd(), timeout)? {
+            return Ok(None);
         }
         let mut count = [0u8; 4];
         self.file.read_exact(&mut count)?;
