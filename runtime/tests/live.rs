@@ -125,3 +125,75 @@ fn a_stop_press_holds_the_move_and_the_session_goes_on_from_there() {
     let r = live.submit("goto weld.start;");
     assert_eq!(r.status, ReplyStatus::Ok, "{}", r.headline);
 }
+
+/// A card that records how it is asked to run, then runs the simulator at
+/// full speed (the real-time loop itself is `exec_realtime`'s business).
+struct Recording {
+    inner: pmo_runtime::exec::Executor<pmo_runtime::sim::SimCard>,
+    seen: std::sync::Arc<std::sync::Mutex<Vec<pmo_runtime::exec::ExecOptions>>>,
+}
+
+impl pmo_runtime::live::LiveCard for Recording {
+    fn run(
+        &mut self,
+        program: &pmo_stdlib::program::PulseProgram,
+        range: std::ops::Range<u64>,
+        options: &pmo_runtime::exec::ExecOptions,
+    ) -> Result<pmo_runtime::exec::ExecutionReport, pmo_runtime::exec::ExecError> {
+        self.seen.lock().unwrap().push(options.clone());
+        let fast = pmo_runtime::exec::ExecOptions {
+            pacing: pmo_runtime::exec::Pacing::Fast,
+            ..options.clone()
+        };
+        self.inner.run(program, range, &fast)
+    }
+
+    fn make_safe(&mut self) -> bool {
+        self.inner.make_safe()
+    }
+
+    fn status(&mut self, axes: &[u8]) -> pmo_runtime::live::CardStatus {
+        pmo_runtime::live::LiveCard::status(&mut self.inner, axes)
+    }
+}
+
+#[test]
+fn the_real_cards_loop_settings_reach_every_statements_run() {
+    use pmo_runtime::exec::{Pacing, RealtimeOptions};
+    use pmo_runtime::live::{LiveTarget, RealCard};
+    let realtime = RealtimeOptions {
+        priority: Some(42),
+        cpu: Some(0),
+        lock_memory: false,
+    };
+    let options = LiveOptions {
+        target: LiveTarget::Pcl832(RealCard {
+            realtime: realtime.clone(),
+            clock_tolerance_ppm: 250.0,
+            ..RealCard::default()
+        }),
+        ..LiveOptions::default()
+    };
+    let seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let record = seen.clone();
+    let mut live = Live::with_card(
+        options,
+        Box::new(move |program, params, _| {
+            let card = pmo_runtime::sim::SimCard::for_program(program, params.clone());
+            Ok(Box::new(Recording {
+                inner: pmo_runtime::exec::Executor::new(card),
+                seen: record.clone(),
+            }) as Box<dyn pmo_runtime::live::LiveCard>)
+        }),
+    );
+    assert_ok(&live.submit(&setup()));
+    assert_ok(&live.submit("goto weld.start;"));
+    assert_ok(&live.submit("move weld time_optimal;"));
+    let seen = seen.lock().unwrap();
+    assert_eq!(seen.len(), 2);
+    for o in seen.iter() {
+        assert_eq!(o.pacing, Pacing::RealTime);
+        assert_eq!(o.realtime, realtime);
+        assert_eq!(o.clock_tolerance_ppm, 250.0);
+    }
+}

@@ -178,3 +178,34 @@ fn program_and_plot_write_the_last_move() {
             .starts_with("error: cannot write")
     );
 }
+
+#[test]
+fn the_real_time_flags_of_pmo_run_are_the_repls() {
+    // The same flag groups as `pmo run --card pcl832`, with the same checks.
+    for bad in [
+        &["--rt-priority", "100"][..],
+        &["--cpu", "100000"],
+        &["--port-io", "isa"],
+        &["--cycle-source", "/dev/ttyS0"],
+        &["--clock-tolerance", "-5"],
+    ] {
+        let (code, _, err) = repl(bad, "");
+        assert_eq!(code, 2, "{bad:?}: {err}");
+    }
+    let (code, out, err) = repl(
+        &[
+            "--rt-priority",
+            "10",
+            "--cpu",
+            "0",
+            "--port-io",
+            "dev-port",
+            "--cycle-source",
+            "pc-clock",
+            "--clock-tolerance",
+            "50",
+        ],
+        "let a = 1;\n",
+    );
+    assert_eq!(code, 0, "{out}{err}");
+}

@@ -158,6 +158,10 @@ pub enum Command {
         /// One JSON object per answer, one per line.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        realtime: card_args::RealtimeArgs,
+        #[command(flatten)]
+        card_args: card_args::CardArgs,
     },
     /// Print a completion script for a shell, e.g.
     /// `pmo completions bash > /etc/bash_completion.d/pmo`.
@@ -288,11 +292,18 @@ pub fn main_with(args: Vec<std::ffi::OsString>, out: &mut Output) -> i32 {
             card,
             base,
             json,
+            realtime,
+            card_args,
         } => crate::repl::run(&crate::repl::ReplOptions {
             file,
             target: match card {
                 run::Target::Sim => crate::live::LiveTarget::Sim,
-                run::Target::Pcl832 => crate::live::LiveTarget::Pcl832 { base },
+                run::Target::Pcl832 => crate::live::LiveTarget::Pcl832(crate::live::RealCard {
+                    base,
+                    driver: card_args.config(base.unwrap_or(crate::driver::regs::DEFAULT_BASE)),
+                    realtime: realtime.options(),
+                    clock_tolerance_ppm: card_args.clock_tolerance,
+                }),
             },
             limits,
             json,

@@ -30,16 +30,40 @@ use crate::session::Session;
 use crate::sim::{SimCard, SimParams};
 
 /// Where a live session's motions run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum LiveTarget {
     /// The simulator of card, servos and arm.
     Sim,
-    /// The real PCL-832 through `/dev/port`, in real time; `base`: the I/O
-    /// address (`None`: the script's `base`, 0x240 by default).
-    Pcl832 {
-        /// The card's I/O base address, or `None` for the script's.
-        base: Option<u16>,
-    },
+    /// The real PCL-832, in real time, reached and paced as `pmo run
+    /// --card pcl832` does it.
+    Pcl832(RealCard),
+}
+
+/// How a live session reaches the real card and runs its cycle loop: the
+/// same choices as `pmo run --card pcl832` (docs/hardware.md).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RealCard {
+    /// The card's I/O base address, or `None` for the script's `base`
+    /// (0x240 by default).
+    pub base: Option<u16>,
+    /// Port access and cycle source; its own `base` is replaced by the above.
+    pub driver: crate::driver::Pcl832Config,
+    /// Scheduling, memory locking and pinning of the cycle loop's thread.
+    pub realtime: crate::exec::RealtimeOptions,
+    /// On the PC clock: the drift assumed against the card's crystal, ppm.
+    pub clock_tolerance_ppm: f64,
+}
+
+impl Default for RealCard {
+    fn default() -> Self {
+        let exec = ExecOptions::default();
+        RealCard {
+            base: None,
+            driver: crate::driver::Pcl832Config::default(),
+            realtime: exec.realtime,
+            clock_tolerance_ppm: exec.clock_tolerance_ppm,
+        }
+    }
 }
 
 /// How a live session runs.
@@ -102,15 +126,15 @@ pub struct Live {
 impl Live {
     /// A live session on `options.target`.
     pub fn new(options: LiveOptions) -> Self {
-        let open_card: CardFactory = match options.target {
+        let open_card: CardFactory = match options.target.clone() {
             LiveTarget::Sim => Box::new(|program, params, _| {
                 let card = SimCard::for_program(program, params.clone());
                 Ok(Box::new(Executor::new(card)) as Box<dyn LiveCard>)
             }),
-            LiveTarget::Pcl832 { base } => Box::new(move |_, _, script_base| {
+            LiveTarget::Pcl832(real) => Box::new(move |_, _, script_base| {
                 let config = crate::driver::Pcl832Config {
-                    base: base.unwrap_or(script_base),
-                    ..crate::driver::Pcl832Config::default()
+                    base: real.base.unwrap_or(script_base),
+                    ..real.driver
                 };
                 let card = crate::driver::Pcl832::open(config).map_err(|e| e.to_string())?;
                 Ok(Box::new(Executor::new(card)) as Box<dyn LiveCard>)
@@ -220,11 +244,21 @@ impl Live {
         }
         let card = self.card.as_mut().expect("just opened");
         self.progress.store(0, std::sync::atomic::Ordering::Relaxed);
+        let (pacing, realtime, clock_tolerance_ppm) = match &self.options.target {
+            LiveTarget::Sim => {
+                let d = ExecOptions::default();
+                (Pacing::Fast, d.realtime, d.clock_tolerance_ppm)
+            }
+            LiveTarget::Pcl832(real) => (
+                Pacing::RealTime,
+                real.realtime.clone(),
+                real.clock_tolerance_ppm,
+            ),
+        };
         let options = ExecOptions {
-            pacing: match self.options.target {
-                LiveTarget::Sim => Pacing::Fast,
-                LiveTarget::Pcl832 { .. } => Pacing::RealTime,
-            },
+            pacing,
+            realtime,
+            clock_tolerance_ppm,
             settle_cycles: self.options.settle_cycles,
             position_tolerance: Some(self.options.position_tolerance),
             record_traces: self.options.record_traces,

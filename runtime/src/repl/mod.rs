@@ -53,7 +53,7 @@ pub fn run(options: &ReplOptions) -> i32 {
     let color =
         interactive && std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none();
     let live = Live::new(LiveOptions {
-        target: options.target,
+        target: options.target.clone(),
         limits: options.limits,
         ..LiveOptions::default()
     });
