@@ -54,19 +54,7 @@ move z time_optimal;
 }
 
 fn main() {
-    let args = [
-        "compile",
-        "--format",
-        "binary",
-        "-o",
-        "program.bin",
-        "--max-operations",
-        "0",
-        "--timeout",
-        "0",
-        "--max-memory",
-        "0",
-    ];
+    let args = ["compile", "--format", "binary", "-o", "program.bin"];
     println!(
         "{:>12} {:>9} {:>10} {:>12} {:>10} {:>12} {:>10}",
         "samples ≈", "legs", "seconds", "µs/sample", "peak MB", "B/sample", "file MB"

@@ -33,17 +33,6 @@ fn scripts(n: u64) -> Vec<(&'static str, String)> {
     ]
 }
 
-/// `pmo check` without the sandbox's limits: the bench measures the engine.
-const CHECK: [&str; 7] = [
-    "check",
-    "--max-operations",
-    "0",
-    "--timeout",
-    "0",
-    "--max-memory",
-    "0",
-];
-
 fn main() {
     // `cargo bench` passes `--bench`; a filter word picks cases.
     let filter: Vec<String> = std::env::args()
@@ -60,7 +49,7 @@ fn main() {
             if !filter.is_empty() && !filter.iter().any(|f| case.contains(f.as_str())) {
                 continue;
             }
-            match process::measure(&CHECK, &source, Duration::from_secs(120)) {
+            match process::measure(&["check"], &source, Duration::from_secs(120)) {
                 Some((s, mb)) => println!("{case:<18} {n:>9} {s:>10.3} {mb:>10.1}"),
                 None => println!("{case:<18} {n:>9} {:>10} {:>10}", "> 120", "-"),
             }

@@ -7,12 +7,18 @@ mod common;
 
 use std::time::{Duration, Instant};
 
-fn pmo(args: &[&str], script: &str) -> (i32, String, String) {
+/// `script` in a file of its own.
+fn script_file(script: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("pmo-limits-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let n = SCRIPTS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let file = dir.join(format!("s{n}.pmo"));
     std::fs::write(&file, script).unwrap();
+    file
+}
+
+fn pmo(args: &[&str], script: &str) -> (i32, String, String) {
+    let file = script_file(script);
     common::run(
         common::pmo_command()
             .args(&args[..1])
@@ -182,11 +188,7 @@ move p time_optimal{extra};
 #[allow(clippy::zombie_processes)]
 fn peak_of_check(args: &[&str], script: &str) -> (f64, i32, String) {
     use std::io::Read;
-    let dir = std::env::temp_dir().join(format!("pmo-limits-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let n = SCRIPTS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let file = dir.join(format!("s{n}.pmo"));
-    std::fs::write(&file, script).unwrap();
+    let file = script_file(script);
     let mut child = common::pmo_command()
         .arg("check")
         .args(args)

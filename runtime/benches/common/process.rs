@@ -9,10 +9,21 @@ pub fn work_dir() -> std::path::PathBuf {
     std::env::temp_dir().join(format!("pmo-bench-{}", std::process::id()))
 }
 
-/// Writes `source` to a script file and runs the release `pmo` with `args`
-/// then that file, in a folder of its own (the working directory, where
-/// outputs go); wall seconds and peak RSS (MB) whatever its exit status, or
-/// `None` when it runs past `limit` (it is then killed).
+/// The sandbox's limits turned off: the benches measure the engine.
+const UNLIMITED: [&str; 6] = [
+    "--max-operations",
+    "0",
+    "--timeout",
+    "0",
+    "--max-memory",
+    "0",
+];
+
+/// Writes `source` to a script file and runs the release `pmo` with `args`,
+/// the sandbox's limits off, then that file, in a folder of its own (the
+/// working directory, where outputs go); wall seconds and peak RSS (MB)
+/// whatever its exit status, or `None` when it runs past `limit` (it is
+/// then killed).
 pub fn measure(args: &[&str], source: &str, limit: Duration) -> Option<(f64, f64)> {
     let dir = work_dir();
     std::fs::create_dir_all(&dir).ok()?;
@@ -21,6 +32,7 @@ pub fn measure(args: &[&str], source: &str, limit: Duration) -> Option<(f64, f64
     let t = Instant::now();
     let mut child = Command::new(env!("CARGO_BIN_EXE_pmo"))
         .args(args)
+        .args(UNLIMITED)
         .arg(&file)
         .current_dir(&dir)
         .stdout(Stdio::null())
