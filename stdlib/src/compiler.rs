@@ -211,19 +211,23 @@ impl MotionCompiler {
             .iter()
             .map(|&l| programmed(path.locate(l).0))
             .collect();
-        let cruise = planned.transients;
-        self.append(Sampled {
+        let sampled = Sampled {
             kind,
             planned_duration: planned.timing.duration(),
             samples,
             on_path: true,
-            switches: planned.dominance_switches,
+            switches: std::mem::take(&mut planned.dominance_switches),
             locate: Some(locate),
-            cruise_transients: cruise,
+            cruise_transients: planned.transients,
             energy: planned.energy,
-            speed_bounds: planned.speed_bounds,
+            speed_bounds: std::mem::take(&mut planned.speed_bounds),
             blend: blended.map(|b| b.report),
-        })
+        };
+        // The joint path and the plan (time law, caps, controllable set)
+        // are about 100 bytes a sample: gone before the program grows by
+        // the move's cycles, they no longer add to its peak.
+        drop((joints, planned));
+        self.append(sampled)
     }
 
     /// Samples a planned move at the DDA cycles, retiming it until the angles
@@ -416,6 +420,10 @@ impl MotionCompiler {
         let cycles = pulses.len() as u64;
         // Everything succeeded: commit.
         let t0 = self.program.end_time();
+        // Room for the move at once (amortised, as a push would): doubling on
+        // the way can leave up to half of a long move's trajectory allocated
+        // and unused in the program that is kept.
+        self.program.trajectory.reserve(pulses.len());
         for (j, p) in pulses.into_iter().enumerate() {
             self.program.push_cycle(p);
             self.program.trajectory.push(TrajectorySample {

@@ -249,18 +249,19 @@ pub fn plan(
     let bounds = || limits::IntervalBounds::new(path, limits);
     let dominance_switches = dominance::switches(path, limits);
     let accel = limits.has_acceleration_limits();
-    let collocated = limits::IntervalBounds::collocated_node_bounds(path, limits);
+    let collocated = || limits::IntervalBounds::collocated_node_bounds(path, limits);
+    let profile_kind = profile.kind();
     let mut energy = None;
     let (law, cap) = match profile {
         Profile::Cruise | Profile::TimeOptimal if !accel => (Law::Formula, bounds().speed),
         Profile::Cruise => (Law::Cruise, bounds().node_bounds()),
-        Profile::TimeOptimal => (Law::TimeOptimal, collocated.clone()),
+        Profile::TimeOptimal => (Law::TimeOptimal, collocated()),
         Profile::ConstantEnergy {
             energy: level,
             clamp,
         } => {
             let (target, e) =
-                limits::energy_target(path, limits, &collocated, dynamics, level, clamp)?;
+                limits::energy_target(path, limits, &collocated(), dynamics, level, clamp)?;
             energy = Some(e);
             (Law::follow_or_optimal(accel), target)
         }
@@ -269,7 +270,10 @@ pub fn plan(
             (Law::follow_or_optimal(accel), target)
         }
     };
-    let plain_time_optimal = law == Law::TimeOptimal && energy.is_none() && cap == collocated;
+    // Its caps are the collocated bounds themselves: its controllable set
+    // is the feasible bound below.
+    let plain_time_optimal =
+        law == Law::TimeOptimal && matches!(profile_kind, ProfileKind::TimeOptimal);
     let mut shaping = Shaping {
         law,
         cap: match law {
@@ -282,15 +286,21 @@ pub fn plan(
     let shaped = shaping.shape(path, limits, None)?;
     // The acceleration-feasible bound under the velocity limits: the
     // time-optimal plan's own controllable set, or one more backward pass.
+    let own;
     let feasible = match (law, accel) {
         (_, false) => None,
-        _ if plain_time_optimal => shaping.solved.as_ref().map(|t| t.controllable.clone()),
+        _ if plain_time_optimal => shaping.solved.as_ref().map(|t| t.controllable.as_slice()),
         _ => {
-            let cap = topp::with_stops(path, collocated.clone());
-            Some(topp::controllable(path, &cap, limits, &shaping.scale))
+            let cap = topp::with_stops(path, collocated());
+            own = topp::controllable(path, &cap, limits, &shaping.scale);
+            Some(own.as_slice())
         }
     };
-    let speed_bounds = retime::speed_bounds(path, &collocated, feasible.as_deref());
+    let speed_bounds = retime::speed_bounds(
+        path,
+        |i| limits::IntervalBounds::collocated_node_bound(path, limits, i),
+        feasible,
+    );
     Ok(PlannedMove {
         timing: shaped.timing,
         dominance_switches,

@@ -93,14 +93,17 @@ impl IntervalBounds {
     /// interpolation can exceed it by O(Δλ²), orders of magnitude below one pulse.
     pub fn collocated_node_bounds(path: &JointPath, limits: &MotionLimits) -> Vec<f64> {
         (0..path.lambda.len())
-            .map(|i| {
-                let (d1, _) = path.derivatives_at(i);
-                let v = (0..3)
-                    .map(|j| limits.vmax[j] / d1[j].abs())
-                    .fold(f64::INFINITY, f64::min);
-                v * v
-            })
+            .map(|i| Self::collocated_node_bound(path, limits, i))
             .collect()
+    }
+
+    /// [`Self::collocated_node_bounds`] at node `i` alone.
+    pub fn collocated_node_bound(path: &JointPath, limits: &MotionLimits, i: usize) -> f64 {
+        let (d1, _) = path.derivatives_at(i);
+        let v = (0..3)
+            .map(|j| limits.vmax[j] / d1[j].abs())
+            .fold(f64::INFINITY, f64::min);
+        v * v
     }
 
     /// The interval next to node `i` with the smaller bound (where a limit binds).

@@ -179,25 +179,28 @@ pub fn intervals_spanning(path: &JointPath, (lo, hi): (f64, f64)) -> (usize, usi
 /// At most this many points of the speed bounds are kept for plots.
 const SPEED_BOUND_POINTS: usize = 1000;
 
-/// The velocity-limit curve (from x caps at the nodes) and the
-/// acceleration-feasible bound (the controllable set, when acceleration is
-/// limited), thinned to at most [`SPEED_BOUND_POINTS`] by keeping the lowest
-/// point of each stretch, so that every dip stays visible.
+/// The velocity-limit curve (from x caps at the nodes, `velocity_cap(i)`:
+/// computed as it is read, since a stored copy was 8 bytes a sample at the
+/// planner's peak) and the acceleration-feasible bound (the controllable
+/// set, when acceleration is limited), thinned to at most
+/// [`SPEED_BOUND_POINTS`] by keeping the lowest point of each stretch, so
+/// that every dip stays visible.
 pub fn speed_bounds(
     path: &JointPath,
-    velocity_cap: &[f64],
+    velocity_cap: impl Fn(usize) -> f64,
     feasible: Option<&[f64]>,
 ) -> Vec<SpeedBound> {
-    let n = velocity_cap.len();
+    let n = path.lambda.len();
     let bin = n.div_ceil(SPEED_BOUND_POINTS).max(1);
     (0..n)
         .step_by(bin)
         .filter_map(|first| {
             let range = first..(first + bin).min(n);
-            let low = range
+            let (low, cap) = range
                 .clone()
-                .min_by(|&a, &b| velocity_cap[a].total_cmp(&velocity_cap[b]))?;
-            let velocity_limit = velocity_cap[low].sqrt();
+                .map(|i| (i, velocity_cap(i)))
+                .min_by(|a, b| a.1.total_cmp(&b.1))?;
+            let velocity_limit = cap.sqrt();
             let feasible = match feasible {
                 Some(f) => range.map(|i| f[i]).fold(f64::INFINITY, f64::min).sqrt(),
                 None => velocity_limit,
