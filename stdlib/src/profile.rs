@@ -107,7 +107,9 @@ struct Shaping {
     law: Law,
     /// Upper bound on x = λ̇² at every node (for [`Law::Formula`]: λ̇ per interval).
     cap: Vec<f64>,
-    /// Per interval, the factor (≤ 1) on every joint's acceleration limit.
+    /// Per interval, the factor (≤ 1) on every joint's acceleration limit;
+    /// empty until a stretch is retimed (1 everywhere), so that a move that
+    /// needs no retiming holds no 8 bytes a sample for it.
     scale: Vec<f64>,
     /// The last time-optimal solution, for a local re-solve.
     solved: Option<topp::TimeOptimal>,
@@ -280,7 +282,7 @@ pub fn plan(
             Law::TimeOptimal => topp::with_stops(path, cap),
             _ => cap,
         },
-        scale: vec![1.0; path.intervals()],
+        scale: Vec::new(),
         solved: None,
     };
     let shaped = shaping.shape(path, limits, None)?;
@@ -399,6 +401,9 @@ impl PlannedMove {
                     }
                 }
                 (Bound::Acceleration, _) => {
+                    if s.scale.is_empty() {
+                        s.scale = vec![1.0; path.intervals()];
+                    }
                     for k in &mut s.scale[first..=last] {
                         *k *= retime::ACCELERATION_MARGIN / e.ratio;
                     }

@@ -36,7 +36,7 @@ pub struct Cruise {
 /// θ'_j λ̈ + θ''_j λ̇² = a (θ'_j + 2λ θ''_j): the centripetal part is
 /// counted, not only the tangential one. Each ramp's a is the largest for
 /// which no acceleration-limited joint (its limit times the interval's
-/// `scale`) exceeds it at any node of the ramp, up to the node where the ramp
+/// `scale`, empty for 1 everywhere) exceeds it at any node of the ramp, up to the node where the ramp
 /// meets the cruise. Between the ramps the motion is the paper's cruise,
 /// whose joint accelerations the method does not bound.
 pub fn cruise_with_transients(
@@ -105,7 +105,11 @@ fn rise(a: f64, distance: f64) -> f64 {
 
 /// The scale of the tighter interval next to node `i`.
 fn node_scale(scale: &[f64], i: usize) -> f64 {
-    let before = if i > 0 { scale[i - 1] } else { 1.0 };
+    let before = i
+        .checked_sub(1)
+        .and_then(|k| scale.get(k))
+        .copied()
+        .unwrap_or(1.0);
     let after = scale.get(i).copied().unwrap_or(1.0);
     before.min(after)
 }

@@ -172,7 +172,7 @@ pub fn with_stops(path: &JointPath, mut cap: Vec<f64>) -> Vec<f64> {
 /// The time-optimal rest-to-rest motion under the velocity bound `cap`
 /// (x ≤ cap_i, stops already zero: [`with_stops`]) and the joint
 /// acceleration limits, scaled per interval by `scale` (1 everywhere but
-/// where a retiming tightened them).
+/// where a retiming tightened them; empty: 1 everywhere).
 pub fn time_optimal(
     path: &JointPath,
     cap: &[f64],
@@ -278,7 +278,7 @@ impl TimeOptimal {
             path,
             limits,
             path.interval_ends(i),
-            (i, scale[i]),
+            (i, scale.get(i).copied().unwrap_or(1.0)),
             next,
             planes,
         )
