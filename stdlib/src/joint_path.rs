@@ -172,8 +172,7 @@ impl JointPath {
                 let (q, scale) = (&self.q, 1.0 / (12.0 * h));
                 let mut slope = [0.0; 3];
                 for (j, d) in slope.iter_mut().enumerate() {
-                    *d =
-                        (q[i - 2][j] - 8.0 * q[i - 1][j] + 8.0 * q[i + 1][j] - q[i + 2][j]) * scale;
+                    *d = (8.0 * (q[i + 1][j] - q[i - 1][j]) - (q[i + 2][j] - q[i - 2][j])) * scale;
                 }
                 return slope;
             }
@@ -196,9 +195,11 @@ impl JointPath {
         let mut slope = [0.0; 3];
         if b > a && (a..b).all(|t| (l[t + 1] - l[t] - h).abs() <= 1e-9 * h) {
             let (rows, denominator) = &SLOPE_STENCILS[b - a - 1];
+            // Differences from θ_i: the weights sum to zero, so a joint
+            // that does not move gets exactly zero, not rounding noise.
             for (t, w) in (a..=b).zip(rows[i - a]) {
-                for (d, q) in slope.iter_mut().zip(q[t]) {
-                    *d += w * q / (denominator * h);
+                for j in 0..3 {
+                    slope[j] += w * (q[t][j] - q[i][j]) / (denominator * h);
                 }
             }
             return slope;
@@ -226,8 +227,8 @@ impl JointPath {
                     .product();
                 up / down
             };
-            for (d, q) in slope.iter_mut().zip(q[t]) {
-                *d += w * q;
+            for j in 0..3 {
+                slope[j] += w * (q[t][j] - q[i][j]);
             }
         }
         slope

@@ -246,7 +246,10 @@ fn energy_limits(
     }
     let threshold = minimum.0 * 1.01;
     for i in 1..n.saturating_sub(1) {
-        if !(smooth[i - 1] && smooth[i] && smooth[i + 1]) {
+        // The parabola stands for one smooth function: not across a
+        // boundary, where each side's tangents are its own and a 3 µm blend
+        // arc next to 250 µm intervals put its vertex below zero.
+        if !(smooth[i - 1] && smooth[i] && smooth[i + 1]) || path.is_boundary(i) {
             continue;
         }
         for j in 0..3 {
