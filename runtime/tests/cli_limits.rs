@@ -219,7 +219,7 @@ fn peak_of_check(args: &[&str], script: &str) -> (f64, i32, String) {
 
 #[test]
 fn a_move_is_refused_before_it_outgrows_the_memory_limit() {
-    // 10⁷ samples (25 legs of 400 mm at 1 µm) would hold 1.3 GB while
+    // 10⁷ samples (25 legs of 400 mm at 1 µm) would hold 640 MB while
     // planned; the 256 MB limit used to be checked only after the move.
     for extra in ["", " blend 0.5 mm"] {
         let (peak, code, err) = peak_of_check(&[], &zigzag(25, "0.001 mm", extra));
@@ -230,8 +230,8 @@ fn a_move_is_refused_before_it_outgrows_the_memory_limit() {
         );
         assert!(peak < 100.0, "{extra}: {peak} MB before the refusal");
     }
-    // The budget follows `--max-memory`: 10⁴ samples need about 1.3 MB.
-    let small = zigzag(5, "0.2 mm", "");
+    // The budget follows `--max-memory`: 4·10⁴ samples need about 2.5 MB.
+    let small = zigzag(10, "0.1 mm", "");
     let (code, _, err) = pmo(&["check", "--max-memory", "1"], &small);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("E0709") && err.contains("1 MB"), "{err}");
@@ -250,6 +250,6 @@ fn an_embedding_host_gets_the_same_memory_bound() {
         }),
         ..CompileOptions::default()
     };
-    let err = compile(&zigzag(5, "0.2 mm", ""), &options).unwrap_err();
+    let err = compile(&zigzag(10, "0.1 mm", ""), &options).unwrap_err();
     assert!(format!("{err:?}").contains("E0709"), "{err:?}");
 }

@@ -42,12 +42,14 @@ pub struct CardSetup {
 pub const MAX_CYCLES: u64 = 4_000_000;
 
 /// Heap bytes a move's planning holds per path sample at its peak, for
-/// [`MotionCompiler::set_memory_budget`]: the joint path (θ, λ, segment),
-/// the planner's passes (caps, controllable set, x, scales) and the time
-/// law. Measured by `runtime/benches/samples.rs`: 135–150 bytes of peak
-/// resident memory per sample at 10⁶–10⁷ samples, the process's own
-/// 12 MB included.
-pub const PLANNING_BYTES_PER_SAMPLE: usize = 128;
+/// [`MotionCompiler::set_memory_budget`]: the joint path (θ, λ, segment:
+/// 36 bytes), the time law that is also the planner's x (8) and its
+/// controllable set (8), with the DDA cycles being checked. Measured by
+/// `runtime/benches/samples.rs`: 62 bytes of peak resident memory per
+/// sample of a time-optimal move at 10⁷ samples, the process's own 12 MB
+/// included. A profile with targets of its own (constant energy, a speed
+/// law) holds them too, 8 bytes a sample more.
+pub const PLANNING_BYTES_PER_SAMPLE: usize = 64;
 
 /// Distance between the robot's wrist centre and a path's start below which
 /// the move may begin there, metres.
@@ -206,6 +208,14 @@ impl MotionCompiler {
         let samples = self
             .sample_within_limits(&joints, &mut planned)
             .map_err(relocate)?;
+        let planned_duration = planned.timing.duration();
+        // The joint path and the plan (time law, controllable set) are
+        // about 50 bytes a sample: gone before anything more per cycle is
+        // made, they no longer add to the move's peak.
+        let switches = std::mem::take(&mut planned.dominance_switches);
+        let speed_bounds = std::mem::take(&mut planned.speed_bounds);
+        let (cruise_transients, energy) = (planned.transients, planned.energy);
+        drop((joints, planned));
         let locate = samples
             .lambda
             .iter()
@@ -213,20 +223,16 @@ impl MotionCompiler {
             .collect();
         let sampled = Sampled {
             kind,
-            planned_duration: planned.timing.duration(),
+            planned_duration,
             samples,
             on_path: true,
-            switches: std::mem::take(&mut planned.dominance_switches),
+            switches,
             locate: Some(locate),
-            cruise_transients: planned.transients,
-            energy: planned.energy,
-            speed_bounds: std::mem::take(&mut planned.speed_bounds),
+            cruise_transients,
+            energy,
+            speed_bounds,
             blend: blended.map(|b| b.report),
         };
-        // The joint path and the plan (time law, caps, controllable set)
-        // are about 100 bytes a sample: gone before the program grows by
-        // the move's cycles, they no longer add to its peak.
-        drop((joints, planned));
         self.append(sampled)
     }
 
@@ -260,7 +266,7 @@ impl MotionCompiler {
                 let worst = excess.iter().max_by(|a, b| a.ratio.total_cmp(&b.ratio));
                 let e = worst.expect("not empty");
                 let node = joints.lambda.partition_point(|&l| l < e.lambda.0);
-                let segment = joints.segment[node.min(joints.segment.len() - 1)];
+                let segment = joints.segment_of(node.min(joints.segment.len() - 1));
                 let error = ProfileError::LimitNotKept {
                     lambda: e.lambda.0,
                     joint: e.joint,

@@ -107,20 +107,21 @@ pub fn sample(path: &JointPath, timing: &Timing, period: f64) -> CycleSamples {
         q: Vec::with_capacity(n as usize),
         lambda: Vec::with_capacity(n as usize),
     };
-    let mut k = 0;
-    let intervals = &timing.intervals;
+    let mut intervals = timing.intervals(path).enumerate();
+    let mut current = intervals.next();
     for j in 1..=n {
-        if j == n {
+        let t = duration * j as f64 / n as f64;
+        let Some((mut k, mut iv)) = current.filter(|_| j < n) else {
             out.q
                 .push(*path.q.last().expect("a planned path has samples"));
             out.lambda.push(path.length());
             break;
+        };
+        while iv.t_start + iv.duration < t {
+            let Some(next) = intervals.next() else { break };
+            (k, iv) = next;
+            current = Some(next);
         }
-        let t = duration * j as f64 / n as f64;
-        while k + 1 < intervals.len() && intervals[k].t_start + intervals[k].duration < t {
-            k += 1;
-        }
-        let iv = &intervals[k];
         let f = iv.fraction_at(t - iv.t_start);
         out.q.push(path.interpolate(k, f));
         out.lambda

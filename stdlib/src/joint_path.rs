@@ -67,8 +67,10 @@ pub struct JointPath {
     pub lambda: Vec<f64>,
     /// θ1–θ3 at each sample, radians.
     pub q: Vec<[f64; 3]>,
-    /// Segment each sample lies on.
-    pub segment: Vec<usize>,
+    /// Segment each sample lies on ([`Self::segment_of`]). 32 bits: a path
+    /// has fewer segments than samples, which are at most 10⁸, and 4 bytes
+    /// a sample count on a long move, where the whole joint path is held.
+    pub segment: Vec<u32>,
     /// Samples at a corner of the path (a tangent break): the joint path has
     /// a kink there, which an acceleration-limited motion can only pass at rest.
     pub corners: Vec<usize>,
@@ -107,7 +109,7 @@ impl JointPath {
         if n == 0 {
             return ([0.0; 3], [0.0; 3]);
         }
-        let first = self.slope_on(i, self.segment[i.min(n - 1)]);
+        let first = self.tangent(i);
         if n == 1 {
             return (first, [0.0; 3]);
         }
@@ -115,6 +117,15 @@ impl JointPath {
         let (h0, h1) = (self.interval_length(inner - 1), self.interval_length(inner));
         let (s0, s1) = (self.slope(inner - 1), self.slope(inner));
         (first, [0, 1, 2].map(|j| 2.0 * (s1[j] - s0[j]) / (h0 + h1)))
+    }
+
+    /// dθ/dλ at sample `i`: [`Self::slope_on`] the segment of the interval
+    /// after it (before it at the end). Zero on a path of one sample.
+    pub fn tangent(&self, i: usize) -> [f64; 3] {
+        match self.intervals() {
+            0 => [0.0; 3],
+            n => self.slope_on(i, self.segment[i.min(n - 1)]),
+        }
     }
 
     /// dθ/dλ on each side of sample `i` where the joint path is not smooth
@@ -131,19 +142,25 @@ impl JointPath {
         before.into_iter().chain(after).collect()
     }
 
+    /// The index of the path segment sample `i` lies on.
+    pub fn segment_of(&self, i: usize) -> usize {
+        self.segment[i] as usize
+    }
+
     /// Whether sample `i` is where one segment meets the next: the path's
     /// curvature (and so θ'') may jump there, even where its tangent does not.
     pub fn is_boundary(&self, i: usize) -> bool {
         i > 0 && i < self.segment.len() && self.segment[i] != self.segment[i - 1]
     }
 
-    fn is_corner(&self, i: usize) -> bool {
+    /// Whether sample `i` is a corner ([`Self::corners`]).
+    pub fn is_corner(&self, i: usize) -> bool {
         self.corners.binary_search(&i).is_ok()
     }
 
     /// Whether sample `j` lies on segment `s`: its own, or the end of `s`
     /// where the next one begins.
-    fn on_segment(&self, j: usize, s: usize) -> bool {
+    fn on_segment(&self, j: usize, s: u32) -> bool {
         self.segment[j] == s || (j > 0 && self.segment[j - 1] == s)
     }
 
@@ -161,7 +178,7 @@ impl JointPath {
     /// on a 3 mm blend arc sampled at 0.5 mm: the planner either ignored
     /// that and then retimed many rounds at the DDA instants, or paid for it
     /// in time. With O(h⁴) tangents the jump is O(h²).
-    pub fn slope_on(&self, i: usize, s: usize) -> [f64; 3] {
+    pub fn slope_on(&self, i: usize, s: u32) -> [f64; 3] {
         let last = self.intervals();
         // Most samples: two on each side on `s`, equally spaced (the
         // central stencil; the general weights below are three times dearer).
@@ -241,19 +258,25 @@ impl JointPath {
     /// corner, or a jump in curvature) each side keeps its own.
     pub fn interval_ends(&self, k: usize) -> (Derivatives, Derivatives) {
         let s = self.segment[k];
-        let (ma, mb) = (self.slope_on(k, s), self.slope_on(k + 1, s));
-        let chord = self.slope(k);
+        self.ends_with_tangents(k, self.slope_on(k, s), self.slope_on(k + 1, s))
+    }
+
+    /// [`Self::interval_ends`] of interval `k` from its tangents at both ends.
+    fn ends_with_tangents(
+        &self,
+        k: usize,
+        ma: [f64; 3],
+        mb: [f64; 3],
+    ) -> (Derivatives, Derivatives) {
+        let (a, b) = (self.q[k], self.q[k + 1]);
         let h = self.interval_length(k);
-        (
-            (
-                ma,
-                [0, 1, 2].map(|j| (6.0 * chord[j] - 4.0 * ma[j] - 2.0 * mb[j]) / h),
-            ),
-            (
-                mb,
-                [0, 1, 2].map(|j| (2.0 * ma[j] + 4.0 * mb[j] - 6.0 * chord[j]) / h),
-            ),
-        )
+        let (mut start, mut end) = ([0.0; 3], [0.0; 3]);
+        for j in 0..3 {
+            let chord = (b[j] - a[j]) / h;
+            start[j] = (6.0 * chord - 4.0 * ma[j] - 2.0 * mb[j]) / h;
+            end[j] = (2.0 * ma[j] + 4.0 * mb[j] - 6.0 * chord) / h;
+        }
+        ((ma, start), (mb, end))
     }
 
     /// θ at fraction `f` ∈ [0, 1] of interval `k`: the cubic Hermite curve
@@ -285,26 +308,27 @@ impl JointPath {
     /// Samples `path` at `robot.resolution` and solves the inverse kinematics
     /// at every sample, starting the configuration choice from `start`.
     pub fn sample(robot: &Robot, path: &Path, start: &[f64; 3]) -> Result<JointPath, Located> {
-        let mut points = Vec::new();
-        path.sample_points(robot.resolution, &mut points)
-            .map_err(Located::from)?;
+        let count = path.sample_count(robot.resolution).map_err(Located::from)?;
         let mut out = JointPath {
-            lambda: Vec::with_capacity(points.len()),
-            q: Vec::with_capacity(points.len()),
-            segment: Vec::with_capacity(points.len()),
+            lambda: Vec::with_capacity(count),
+            q: Vec::with_capacity(count),
+            segment: Vec::with_capacity(count),
             corners: Vec::new(),
         };
         let mut previous = *start;
-        for (i, &(lambda, point, segment)) in points.iter().enumerate() {
-            let q = solve(robot, &point, &previous).map_err(|e| Located::at(e, segment, lambda))?;
-            if i > 0 {
-                check_continuity(&previous, &q).map_err(|e| Located::at(e, segment, lambda))?;
+        path.for_each_point(robot.resolution, |lambda, point, segment| {
+            let located = |e| Located::at(e, segment, lambda);
+            let q = solve(robot, &point, &previous).map_err(located)?;
+            if !out.q.is_empty() {
+                check_continuity(&previous, &q).map_err(located)?;
             }
             out.lambda.push(lambda);
             out.q.push(q);
-            out.segment.push(segment);
+            out.segment
+                .push(u32::try_from(segment).expect("fewer segments than samples"));
             previous = q;
-        }
+            Ok::<(), Located>(())
+        })?;
         // Segment boundaries are samples exactly, so a corner's λ is found as is.
         for corner in path.corners() {
             if let Ok(i) = out.lambda.binary_search_by(|l| l.total_cmp(&corner.lambda)) {
@@ -315,6 +339,39 @@ impl JointPath {
             }
         }
         Ok(out)
+    }
+}
+
+/// [`JointPath::interval_ends`] for a pass over the intervals in order, up
+/// or down: a node's tangent on a segment is computed once for the two
+/// intervals of that segment that share it. The planners' passes spent a
+/// fifth of a long compile on tangents, each computed twice.
+pub struct IntervalEnds<'a> {
+    path: &'a JointPath,
+    /// The last interval's tangents, start and end: (node, its segment,
+    /// dθ/dλ); a node past the path before the first.
+    known: [(usize, u32, [f64; 3]); 2],
+}
+
+impl<'a> IntervalEnds<'a> {
+    pub fn new(path: &'a JointPath) -> Self {
+        IntervalEnds {
+            path,
+            known: [(usize::MAX, 0, [0.0; 3]); 2],
+        }
+    }
+
+    /// (θ', θ'') at the start and at the end of interval `k`.
+    pub fn of(&mut self, k: usize) -> (Derivatives, Derivatives) {
+        let s = self.path.segment[k];
+        let [a, b] = self.known;
+        let tangent = |node: usize| match (a, b) {
+            ((i, seg, m), _) | (_, (i, seg, m)) if i == node && seg == s => m,
+            _ => self.path.slope_on(node, s),
+        };
+        let (ma, mb) = (tangent(k), tangent(k + 1));
+        self.known = [(k, s, ma), (k + 1, s, mb)];
+        self.path.ends_with_tangents(k, ma, mb)
     }
 }
 

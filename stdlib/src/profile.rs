@@ -105,31 +105,43 @@ pub struct PlannedMove {
 #[derive(Debug, Clone, PartialEq)]
 struct Shaping {
     law: Law,
-    /// Upper bound on x = λ̇² at every node (for [`Law::Formula`]: λ̇ per interval).
-    cap: Vec<f64>,
     /// Per interval, the factor (≤ 1) on every joint's acceleration limit;
     /// empty until a stretch is retimed (1 everywhere), so that a move that
     /// needs no retiming holds no 8 bytes a sample for it.
     scale: Vec<f64>,
-    /// The last time-optimal solution, for a local re-solve.
-    solved: Option<topp::TimeOptimal>,
+    /// The last time-optimal solution's controllable set, for a local
+    /// re-solve (its x is the time law itself: [`Timing::nodes`]).
+    controllable: Vec<f64>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// How a profile's time law is made, with the bound it keeps under (which a
+/// retiming lowers).
+#[derive(Debug, Clone, PartialEq)]
 enum Law {
-    /// No acceleration limits, cruise or time-optimal: eq (24) per interval.
-    Formula,
-    /// No acceleration limits: follow the caps at the nodes.
-    Follow,
-    /// The paper's cruise with constant-acceleration transients.
-    Cruise,
-    /// The fastest motion under the caps and the acceleration limits.
-    TimeOptimal,
+    /// No acceleration limits, cruise or time-optimal: eq (24), `speed` = λ̇
+    /// on each interval.
+    Formula { speed: Vec<f64> },
+    /// No acceleration limits: follow `cap`, x = λ̇² at every node.
+    Follow { cap: Vec<f64> },
+    /// The paper's cruise with constant-acceleration transients, under
+    /// `cap` (x at every node).
+    Cruise { cap: Vec<f64> },
+    /// The fastest motion under `cap` and the acceleration limits.
+    TimeOptimal { cap: topp::Caps },
 }
 
 impl Law {
-    fn follow_or_optimal(accel: bool) -> Law {
-        if accel { Law::TimeOptimal } else { Law::Follow }
+    /// A profile's own target `cap` (x at every node), followed where
+    /// there are no acceleration limits and the fastest motion under it
+    /// where there are.
+    fn follow_or_optimal(path: &JointPath, accel: bool, cap: Vec<f64>) -> Law {
+        if accel {
+            Law::TimeOptimal {
+                cap: topp::Caps::Given(topp::with_stops(path, cap)),
+            }
+        } else {
+            Law::Follow { cap }
+        }
     }
 }
 
@@ -254,10 +266,19 @@ pub fn plan(
     let collocated = || limits::IntervalBounds::collocated_node_bounds(path, limits);
     let profile_kind = profile.kind();
     let mut energy = None;
-    let (law, cap) = match profile {
-        Profile::Cruise | Profile::TimeOptimal if !accel => (Law::Formula, bounds().speed),
-        Profile::Cruise => (Law::Cruise, bounds().node_bounds()),
-        Profile::TimeOptimal => (Law::TimeOptimal, collocated()),
+    let velocity_limits = || topp::Caps::VelocityLimits {
+        lowered: Vec::new(),
+    };
+    let law = match profile {
+        Profile::Cruise | Profile::TimeOptimal if !accel => Law::Formula {
+            speed: bounds().speed,
+        },
+        Profile::Cruise => Law::Cruise {
+            cap: bounds().node_bounds(),
+        },
+        Profile::TimeOptimal => Law::TimeOptimal {
+            cap: velocity_limits(),
+        },
         Profile::ConstantEnergy {
             energy: level,
             clamp,
@@ -265,36 +286,30 @@ pub fn plan(
             let (target, e) =
                 limits::energy_target(path, limits, &collocated(), dynamics, level, clamp)?;
             energy = Some(e);
-            (Law::follow_or_optimal(accel), target)
+            Law::follow_or_optimal(path, accel, target)
         }
         Profile::Speed { law, clamp } => {
             let target = limits::speed_target(path, &bounds(), limits, law, clamp)?;
-            (Law::follow_or_optimal(accel), target)
+            Law::follow_or_optimal(path, accel, target)
         }
     };
-    // Its caps are the collocated bounds themselves: its controllable set
+    // Its caps are the velocity limits themselves: its controllable set
     // is the feasible bound below.
-    let plain_time_optimal =
-        law == Law::TimeOptimal && matches!(profile_kind, ProfileKind::TimeOptimal);
+    let plain_time_optimal = matches!(profile_kind, ProfileKind::TimeOptimal) && accel;
     let mut shaping = Shaping {
         law,
-        cap: match law {
-            Law::TimeOptimal => topp::with_stops(path, cap),
-            _ => cap,
-        },
         scale: Vec::new(),
-        solved: None,
+        controllable: Vec::new(),
     };
-    let shaped = shaping.shape(path, limits, None)?;
+    let shaped = shaping.shape(path, limits)?;
     // The acceleration-feasible bound under the velocity limits: the
     // time-optimal plan's own controllable set, or one more backward pass.
     let own;
-    let feasible = match (law, accel) {
-        (_, false) => None,
-        _ if plain_time_optimal => shaping.solved.as_ref().map(|t| t.controllable.as_slice()),
-        _ => {
-            let cap = topp::with_stops(path, collocated());
-            own = topp::controllable(path, &cap, limits, &shaping.scale);
+    let feasible = match accel {
+        false => None,
+        _ if plain_time_optimal => Some(shaping.controllable.as_slice()),
+        true => {
+            own = topp::controllable(path, &velocity_limits(), limits, &shaping.scale);
             Some(own.as_slice())
         }
     };
@@ -322,44 +337,69 @@ struct Shaped {
 }
 
 impl Shaping {
-    /// The time law from the caps and scales; `changed` names the stretches
-    /// of intervals whose cap or scale changed since the last solve, if only
-    /// those did (disjoint, in order).
-    fn shape(
-        &mut self,
-        path: &JointPath,
-        limits: &MotionLimits,
-        changed: Option<&[(usize, usize)]>,
-    ) -> Result<Shaped, Located> {
+    /// The time law from the caps and scales.
+    fn shape(&mut self, path: &JointPath, limits: &MotionLimits) -> Result<Shaped, Located> {
         let plain = |timing| Shaped {
             timing,
             transients: None,
         };
-        match self.law {
-            Law::Formula => Ok(plain(formula::dominant_joint(path, &self.cap)?)),
-            Law::Follow => Ok(plain(node_timing(path, &self.cap)?)),
-            Law::TimeOptimal => {
-                let solved = match (self.solved.take(), changed) {
-                    (Some(mut t), Some(stretches)) => {
-                        // Each re-solve runs on until the solution is as it
-                        // was, so one after another they give the whole solve.
-                        for &range in stretches {
-                            t.resolve(path, &self.cap, limits, &self.scale, range);
-                        }
-                        t
-                    }
-                    _ => topp::time_optimal(path, &self.cap, limits, &self.scale),
-                };
-                let timing = node_timing(path, &solved.x);
-                self.solved = Some(solved);
-                Ok(plain(timing?))
+        match &self.law {
+            Law::Formula { speed } => Ok(plain(formula::dominant_joint(path, speed)?)),
+            Law::Follow { cap } => Ok(plain(node_timing(path, cap.clone())?)),
+            Law::TimeOptimal { cap } => {
+                let solved = topp::time_optimal(path, cap, limits, &self.scale);
+                self.controllable = solved.controllable;
+                Ok(plain(node_timing(path, solved.x)?))
             }
-            Law::Cruise => {
-                let c = formula::cruise_with_transients(path, &self.cap, limits, &self.scale);
+            Law::Cruise { cap } => {
+                let c = formula::cruise_with_transients(path, cap, limits, &self.scale);
                 Ok(Shaped {
                     transients: Some((c.start_ramp_end, c.end_ramp_start)),
-                    ..plain(node_timing(path, &c.x)?)
+                    ..plain(node_timing(path, c.x)?)
                 })
+            }
+        }
+    }
+
+    /// The time law again after the caps or scales of the stretches of
+    /// intervals `changed` (disjoint, in order) changed, from the law
+    /// `previous` planned before. A time-optimal law is re-solved on those
+    /// stretches only, in place. Where the new law cannot pass somewhere,
+    /// the error is `previous` as it was.
+    fn reshape(
+        &mut self,
+        path: &JointPath,
+        limits: &MotionLimits,
+        changed: &[(usize, usize)],
+        previous: Timing,
+    ) -> Result<Shaped, Timing> {
+        let Law::TimeOptimal { cap } = &self.law else {
+            return self.shape(path, limits).map_err(|_| previous);
+        };
+        let x = previous
+            .into_nodes()
+            .expect("a time-optimal law is made of node values");
+        let mut solved = topp::TimeOptimal {
+            x,
+            controllable: std::mem::take(&mut self.controllable),
+        };
+        // Each re-solve runs on until the solution is as it was, so one
+        // after another they give the whole solve.
+        let undo: Vec<_> = changed
+            .iter()
+            .map(|&range| solved.resolve(path, cap, limits, &self.scale, range))
+            .collect();
+        self.controllable = solved.controllable;
+        match Timing::from_nodes(path, solved.x) {
+            Ok(timing) => Ok(Shaped {
+                timing,
+                transients: None,
+            }),
+            Err((_, mut x)) => {
+                for overwritten in undo.iter().rev() {
+                    overwritten.restore(&mut x);
+                }
+                Err(Timing::from_nodes(path, x).expect("the law before the re-solve passed"))
             }
         }
     }
@@ -388,15 +428,16 @@ impl PlannedMove {
         for e in excess {
             let (first, last) = retime::intervals_spanning(path, e.lambda);
             changed.push((first, last));
-            match (e.bound, s.law) {
-                (Bound::Velocity, Law::Formula) => {
-                    for v in &mut s.cap[first..=last] {
+            let f = (retime::VELOCITY_MARGIN / e.ratio).powi(2);
+            match (e.bound, &mut s.law) {
+                (Bound::Velocity, Law::Formula { speed }) => {
+                    for v in &mut speed[first..=last] {
                         *v *= retime::VELOCITY_MARGIN / e.ratio;
                     }
                 }
-                (Bound::Velocity, _) => {
-                    let f = (retime::VELOCITY_MARGIN / e.ratio).powi(2);
-                    for x in &mut s.cap[first..=last + 1] {
+                (Bound::Velocity, Law::TimeOptimal { cap }) => cap.lower(path, first..=last + 1, f),
+                (Bound::Velocity, Law::Follow { cap } | Law::Cruise { cap }) => {
+                    for x in &mut cap[first..=last + 1] {
                         *x *= f;
                     }
                 }
@@ -418,23 +459,25 @@ impl PlannedMove {
             }
             overlaps
         });
-        let Ok(shaped) = s.shape(path, limits, Some(&changed)) else {
-            self.retimable = false;
-            return false;
-        };
-        self.timing = shaped.timing;
-        self.transients = shaped.transients;
-        true
+        let previous = std::mem::take(&mut self.timing);
+        match s.reshape(path, limits, &changed, previous) {
+            Ok(shaped) => {
+                self.timing = shaped.timing;
+                self.transients = shaped.transients;
+                true
+            }
+            Err(previous) => {
+                self.timing = previous;
+                self.retimable = false;
+                false
+            }
+        }
     }
 }
 
 /// Timing from x = λ̇² at every node, constant path acceleration in between.
-fn node_timing(path: &JointPath, x: &[f64]) -> Result<Timing, Located> {
-    let speeds = x
-        .windows(2)
-        .map(|w| (w[0].max(0.0).sqrt(), w[1].max(0.0).sqrt()));
-    let lengths = (0..path.intervals()).map(|k| path.interval_length(k));
-    Timing::from_speeds(lengths, speeds).map_err(|k| stuck(path, k))
+fn node_timing(path: &JointPath, x: Vec<f64>) -> Result<Timing, Located> {
+    Timing::from_nodes(path, x).map_err(|(k, _)| stuck(path, k))
 }
 
 fn stuck(path: &JointPath, k: usize) -> Located {
@@ -442,7 +485,7 @@ fn stuck(path: &JointPath, k: usize) -> Located {
         ProfileError::Stuck {
             lambda: path.lambda[k],
         },
-        path.segment[k],
+        path.segment_of(k),
         path.lambda[k],
     )
 }

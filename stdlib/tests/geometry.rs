@@ -71,8 +71,7 @@ fn fig3_path() {
         assert!(dist(w[0].end(), w[1].start()) < 1e-12);
     }
     // Planar: every sample in the plane x = −149.09 mm.
-    let mut out = Vec::new();
-    path.sample_points(0.5e-3, &mut out).unwrap();
+    let out = points(&path, 0.5e-3).unwrap();
     assert!(out.iter().all(|(_, q, _)| (q.x - PLANE_X).abs() < 1e-12));
     assert!((path.segment_start(1) - 0.3).abs() < 1e-15);
     assert_eq!(path.segment_start(99), path.length());
@@ -285,7 +284,17 @@ fn locate_clamps() {
     assert!((path.segments()[0].point_at(f64::NAN) - path.start()).norm() == 0.0);
 }
 
-/// Checks everything [`Path::sample`] and [`Path::sample_points`] promise.
+/// The samples [`Path::for_each_point`] visits, in order.
+fn points(path: &Path, step: f64) -> Result<Vec<(f64, Point, usize)>, GeometryError> {
+    let mut out = Vec::new();
+    path.for_each_point(step, |lambda, point, segment| {
+        out.push((lambda, point, segment));
+        Ok::<(), GeometryError>(())
+    })?;
+    Ok(out)
+}
+
+/// Checks everything [`Path::sample`] and [`Path::for_each_point`] promise.
 fn check_samples(path: &Path, step: f64) -> Result<(), TestCaseError> {
     let lambdas = path
         .sample(step)
@@ -310,9 +319,7 @@ fn check_samples(path: &Path, step: f64) -> Result<(), TestCaseError> {
             i
         );
     }
-    let mut out = vec![(1.0, Point::zeros(), 7)];
-    path.sample_points(step, &mut out)
-        .map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let out = points(path, step).map_err(|e| TestCaseError::fail(e.to_string()))?;
     prop_assert_eq!(out.len(), lambdas.len());
     for (k, (l, q, seg)) in out.iter().enumerate() {
         prop_assert_eq!(*l, lambdas[k]);
@@ -419,9 +426,7 @@ fn sample_edge_cases() {
     let l = line.length();
     assert_eq!(line.sample(1.0).unwrap(), vec![0.0, 0.5 * l, l]);
     // 10⁵ points, the planner's size.
-    let mut out = Vec::new();
-    path.sample_points(path.length() / 100_000.0, &mut out)
-        .unwrap();
+    let out = points(&path, path.length() / 100_000.0).unwrap();
     assert!(out.len() >= 100_001 && out.len() <= 100_005);
     for step in [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         assert!(
@@ -429,7 +434,7 @@ fn sample_edge_cases() {
             "{step}"
         );
         assert!(matches!(
-            path.sample_points(step, &mut out),
+            points(&path, step),
             Err(GeometryError::BadStep { .. })
         ));
     }

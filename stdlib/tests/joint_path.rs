@@ -7,7 +7,7 @@ use pmo_stdlib::reference::{fig3_path, paper_robot, planar_mm};
 use pmo_stdlib::robot::Robot;
 
 /// A one-joint-at-a-time path from λ and per-sample segments, θ_j = f_j(λ).
-fn path_of(lambda: &[f64], segment: &[usize], f: impl Fn(usize, f64) -> [f64; 3]) -> JointPath {
+fn path_of(lambda: &[f64], segment: &[u32], f: impl Fn(u32, f64) -> [f64; 3]) -> JointPath {
     JointPath {
         lambda: lambda.to_vec(),
         q: lambda.iter().zip(segment).map(|(&l, &s)| f(s, l)).collect(),
@@ -87,10 +87,7 @@ fn tangents_never_reach_across_a_segment_boundary() {
     // Segment 0 on [0, 0.5] follows a quartic, segment 1 a line from where
     // it ends: the stencils of each side must see only their own.
     let lambda: Vec<f64> = (0..=10).map(|i| 0.1 * i as f64).collect();
-    let segment: Vec<usize> = lambda
-        .iter()
-        .map(|&l| usize::from(l > 0.5 - 1e-12))
-        .collect();
+    let segment: Vec<u32> = lambda.iter().map(|&l| u32::from(l > 0.5 - 1e-12)).collect();
     let at_joint = quartic(0.5);
     let line = |l: f64| [0, 1, 2].map(|j| at_joint[j] + (l - 0.5) * (j as f64 + 1.0));
     let jp = path_of(

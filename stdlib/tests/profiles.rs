@@ -106,8 +106,10 @@ fn time_optimal_starts_and_ends_at_rest() {
     let robot = with_accel(1.0);
     let jp = fig3_joints(&robot);
     let t = plan(&jp, &robot, Profile::TimeOptimal).unwrap().timing;
-    assert_eq!(t.intervals[0].v_start, 0.0);
-    assert_eq!(t.intervals.last().unwrap().v_end, 0.0);
+    let ivs: Vec<_> = t.intervals(&jp).collect();
+    assert_eq!(ivs.len(), jp.intervals());
+    assert_eq!(ivs[0].v_start, 0.0);
+    assert_eq!(ivs.last().unwrap().v_end, 0.0);
 }
 
 fn kinetic_energy(jp: &JointPath, i: usize, speed: f64) -> f64 {
@@ -141,7 +143,7 @@ fn constant_energy_holds_the_energy_between_its_transients() {
         },
     )
     .unwrap();
-    for (k, iv) in planned.timing.intervals.iter().enumerate() {
+    for (k, iv) in planned.timing.intervals(&jp).enumerate() {
         let got = kinetic_energy(&jp, k, iv.v_start);
         assert!(
             (got - e).abs() < 1e-9 * e.max(1.0),
@@ -311,10 +313,13 @@ fn time_optimal_on_a_fine_grid_does_not_stop_where_a_joint_turns() {
     .timing
     .duration();
     let fine_robot = robot(0.025e-3);
-    let fine = plan(&fig3_joints(&fine_robot), &fine_robot, Profile::TimeOptimal).unwrap();
-    let inner = &fine.timing.intervals[1..];
+    let fine_joints = fig3_joints(&fine_robot);
+    let fine = plan(&fine_joints, &fine_robot, Profile::TimeOptimal).unwrap();
     assert!(
-        inner.iter().all(|i| i.v_start > 0.0),
+        fine.timing
+            .intervals(&fine_joints)
+            .skip(1)
+            .all(|i| i.v_start > 0.0),
         "a stop inside fig3 at 0.025 mm"
     );
     let fine = fine.timing.duration();

@@ -1,11 +1,13 @@
 //! A continuous chain of segments parameterised by arc length λ, and its
 //! sampling for the planner.
 
+use std::ops::ControlFlow;
+
 use nalgebra::Vector3;
 
 use super::{CORNER_ANGLE, GeometryError, MAX_COORDINATE, Point, Segment, TOLERANCE};
 
-/// The most samples [`Path::sample`] and [`Path::sample_points`] produce
+/// The most samples [`Path::sample`] and [`Path::for_each_point`] produce
 /// (10⁸: a 50 km path at 0.5 mm): a smaller step is an error rather than an
 /// allocation that takes the machine down. A move is also bounded by the
 /// memory its planning may hold ([`crate::compiler::MotionCompiler::set_memory_budget`]),
@@ -247,29 +249,34 @@ impl Path {
     }
 
     /// Walks the samples in order, segment by segment, calling
-    /// `emit(λ, segment, s)`. Interior samples that rounding would put on or
-    /// past the next boundary, or not above the previous sample, are skipped,
-    /// so λ strictly increases and every boundary is emitted exactly.
-    fn walk(&self, step: f64, mut emit: impl FnMut(f64, usize, f64)) {
+    /// `emit(λ, segment, s)` until it breaks. Interior samples that rounding
+    /// would put on or past the next boundary, or not above the previous
+    /// sample, are skipped, so λ strictly increases and every boundary is
+    /// emitted exactly.
+    fn walk(&self, step: f64, mut emit: impl FnMut(f64, usize, f64) -> ControlFlow<()>) {
         for (i, seg) in self.segments.iter().enumerate() {
             let len = seg.length();
             let k = segment_intervals(seg, step) as usize;
             let h = len / k as f64;
             let base = self.starts[i];
             let next = self.starts[i + 1];
-            emit(base, i, 0.0);
+            if emit(base, i, 0.0).is_break() {
+                return;
+            }
             let mut last = base;
             for j in 1..k {
                 let s = j as f64 * h;
                 let lambda = base + s;
                 if lambda > last && lambda < next {
-                    emit(lambda, i, s);
+                    if emit(lambda, i, s).is_break() {
+                        return;
+                    }
                     last = lambda;
                 }
             }
         }
         let n = self.segments.len();
-        emit(self.length(), n - 1, self.segments[n - 1].length());
+        let _ = emit(self.length(), n - 1, self.segments[n - 1].length());
     }
 
     /// How many samples [`Self::sample`] gives at `step`, without making
@@ -285,25 +292,36 @@ impl Path {
     pub fn sample(&self, step: f64) -> Result<Vec<f64>, GeometryError> {
         let count = self.plan(step)?;
         let mut out = Vec::with_capacity(count);
-        self.walk(step, |lambda, _, _| out.push(lambda));
+        self.walk(step, |lambda, _, _| {
+            out.push(lambda);
+            ControlFlow::Continue(())
+        });
         Ok(out)
     }
 
-    /// The samples of [`Path::sample`] with their points and segment index,
-    /// written into `out` (cleared first; its allocation is reused). Walks
-    /// the segments in order, so it costs one point evaluation per sample.
-    pub fn sample_points(
+    /// Visits the samples of [`Path::sample`] in order with their points
+    /// and segment index, `visit(λ, point, segment)`, and stops at its first
+    /// error. Costs one point evaluation per sample and keeps none: a caller
+    /// that turns each into something else (the inverse kinematics) holds
+    /// only what it makes, where a list of the points cost 40 bytes a sample
+    /// beside it.
+    pub fn for_each_point<E: From<GeometryError>>(
         &self,
         step: f64,
-        out: &mut Vec<(f64, Point, usize)>,
-    ) -> Result<(), GeometryError> {
-        let count = self.plan(step)?;
-        out.clear();
-        out.reserve(count);
+        mut visit: impl FnMut(f64, Point, usize) -> Result<(), E>,
+    ) -> Result<(), E> {
+        self.plan(step)?;
         let segments = &self.segments;
+        let mut result = Ok(());
         self.walk(step, |lambda, i, s| {
-            out.push((lambda, segments[i].point_at(s), i))
+            match visit(lambda, segments[i].point_at(s), i) {
+                Ok(()) => ControlFlow::Continue(()),
+                Err(e) => {
+                    result = Err(e);
+                    ControlFlow::Break(())
+                }
+            }
         });
-        Ok(())
+        result
     }
 }

@@ -12,9 +12,7 @@ use crate::robot::MotionLimits;
 /// is that bound per interval read as a path speed, lowered where a
 /// retiming had to.
 pub fn dominant_joint(path: &JointPath, speed: &[f64]) -> Result<Timing, Located> {
-    let lengths = (0..path.intervals()).map(|k| path.interval_length(k));
-    let speeds = speed.iter().map(|&v| (v, v));
-    Timing::from_speeds(lengths, speeds).map_err(|k| super::stuck(path, k))
+    Timing::from_interval_speeds(path, speed.to_vec()).map_err(|k| super::stuck(path, k))
 }
 
 /// A cruise with its transients: x = λ̇² at every node, and where the

@@ -74,9 +74,7 @@ pub fn plan(from: [f64; 3], to: [f64; 3], limits: &MotionLimits) -> Result<Plann
         corners: Vec::new(),
         lambda: nodes,
     };
-    let lengths = (0..path.intervals()).map(|k| path.interval_length(k));
-    let pairs = speeds.windows(2).map(|w| (w[0], w[1]));
-    // A constant-speed interval has v_start = v_end = v; `from_speeds` handles both shapes.
-    let timing = Timing::from_speeds(lengths, pairs).map_err(|k| super::stuck(&path, k))?;
+    let x = speeds.iter().map(|v| v * v).collect();
+    let timing = Timing::from_nodes(&path, x).map_err(|(k, _)| super::stuck(&path, k))?;
     Ok(PlannedGoto { path, timing })
 }

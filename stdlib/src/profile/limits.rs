@@ -99,7 +99,7 @@ impl IntervalBounds {
 
     /// [`Self::collocated_node_bounds`] at node `i` alone.
     pub fn collocated_node_bound(path: &JointPath, limits: &MotionLimits, i: usize) -> f64 {
-        let (d1, _) = path.derivatives_at(i);
+        let d1 = path.tangent(i);
         let v = (0..3)
             .map(|j| limits.vmax[j] / d1[j].abs())
             .fold(f64::INFINITY, f64::min);
@@ -130,7 +130,7 @@ impl IntervalBounds {
                 asked: slope * x.sqrt(),
                 allowed: limits.vmax[j],
             },
-            path.segment[i],
+            path.segment_of(i),
             path.lambda[i],
         )
     }
@@ -183,7 +183,7 @@ pub fn energy_target(
                     lambda: path.lambda[i_min],
                     joint: joint as u8 + 1,
                 },
-                path.segment[i_min],
+                path.segment_of(i_min),
                 path.lambda[i_min],
             ));
         }
@@ -299,7 +299,7 @@ pub fn speed_target(
     let mut target = Vec::with_capacity(nodes.len());
     for (i, &bound) in nodes.iter().enumerate() {
         let lambda = path.lambda[i];
-        let at = |e: ProfileError| Located::at(e, path.segment[i], lambda);
+        let at = |e: ProfileError| Located::at(e, path.segment_of(i), lambda);
         let v = law
             .speed_at(lambda)
             .map_err(|message| at(ProfileError::SpeedLaw { lambda, message }))?;

@@ -6,6 +6,13 @@
 //! shape covers the paper's cruise formula (equal start and end speeds, jumps
 //! at the nodes), the time-optimal profile (speeds from x = λ̇² at the nodes)
 //! and the synchronised trapezoid of a joint-space move.
+//!
+//! The law keeps one number per sample, not the interval's start time and
+//! duration beside its two speeds: on a long move it is held while the whole
+//! path is, and 32 bytes a sample were a third of a 10⁷-sample compile's
+//! peak (issue 14). Times are summed as the intervals are walked.
+
+use crate::joint_path::JointPath;
 
 /// The time law of one interval between path samples `k` and `k + 1`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -20,55 +27,142 @@ pub struct IntervalTiming {
     pub v_end: f64,
 }
 
-/// The time law of a whole move, interval by interval.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// The speeds a time law is made of.
+#[derive(Debug, Clone, PartialEq)]
+enum Speeds {
+    /// x = λ̇² at every node, continuous across it: what the time-optimal
+    /// planner solves for, so its solution is the law itself, not a copy.
+    Nodes(Vec<f64>),
+    /// λ̇ on each interval, constant over it and jumping at the nodes (eq 24).
+    Intervals(Vec<f64>),
+}
+
+/// The time law of a whole move.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Timing {
-    pub intervals: Vec<IntervalTiming>,
+    speeds: Speeds,
+    /// Every speed is divided by this (≥ 1): [`Timing::stretch`].
+    slowdown: f64,
+    /// Total duration, seconds (as stretched).
+    duration: f64,
+}
+
+impl Default for Timing {
+    fn default() -> Self {
+        Timing {
+            speeds: Speeds::Intervals(Vec::new()),
+            slowdown: 1.0,
+            duration: 0.0,
+        }
+    }
 }
 
 impl Timing {
-    /// Builds the time law from per-interval (length, start speed, end speed).
+    /// The law with x = λ̇² at every node of `path` (negative values, from
+    /// rounding, are rest).
     ///
     /// Returns the index of the first interval that cannot be traversed (both
-    /// speeds zero, or a non-finite duration) as the error.
-    pub fn from_speeds(
-        lengths: impl Iterator<Item = f64>,
-        speeds: impl Iterator<Item = (f64, f64)>,
-    ) -> Result<Timing, usize> {
+    /// speeds zero, or a non-finite duration) as the error, with `x` back.
+    pub fn from_nodes(path: &JointPath, x: Vec<f64>) -> Result<Timing, (usize, Vec<f64>)> {
+        Self::new(path, Speeds::Nodes(x)).map_err(|(k, s)| match s {
+            Speeds::Nodes(x) => (k, x),
+            Speeds::Intervals(_) => unreachable!("built from nodes"),
+        })
+    }
+
+    /// The law with λ̇ = `speed[k]` all along interval `k` of `path`.
+    pub fn from_interval_speeds(path: &JointPath, speed: Vec<f64>) -> Result<Timing, usize> {
+        Self::new(path, Speeds::Intervals(speed)).map_err(|(k, _)| k)
+    }
+
+    fn new(path: &JointPath, speeds: Speeds) -> Result<Timing, (usize, Speeds)> {
+        let mut law = Timing {
+            speeds,
+            slowdown: 1.0,
+            duration: 0.0,
+        };
         let mut t = 0.0;
-        let mut intervals = Vec::with_capacity(lengths.size_hint().0);
-        for (k, (length, (v_start, v_end))) in lengths.zip(speeds).enumerate() {
-            let duration = 2.0 * length / (v_start + v_end);
+        for k in 0..path.intervals() {
+            let (a, b) = law.speeds_of(k);
+            let duration = 2.0 * path.interval_length(k) / (a + b);
             if !(duration.is_finite() && duration > 0.0) {
-                return Err(k);
+                return Err((k, law.speeds));
             }
-            intervals.push(IntervalTiming {
+            t += duration;
+        }
+        law.duration = t;
+        Ok(law)
+    }
+
+    /// The node values x = λ̇² (unstretched), if the law is made of them.
+    pub fn nodes(&self) -> Option<&[f64]> {
+        match &self.speeds {
+            Speeds::Nodes(x) => Some(x),
+            Speeds::Intervals(_) => None,
+        }
+    }
+
+    /// Takes the node values back (for a re-solve), leaving an empty law.
+    pub fn into_nodes(self) -> Option<Vec<f64>> {
+        match self.speeds {
+            Speeds::Nodes(x) => Some(x),
+            Speeds::Intervals(_) => None,
+        }
+    }
+
+    /// (start, end) speed of interval `k` before any stretch.
+    fn speeds_of(&self, k: usize) -> (f64, f64) {
+        match &self.speeds {
+            Speeds::Nodes(x) => (x[k].max(0.0).sqrt(), x[k + 1].max(0.0).sqrt()),
+            Speeds::Intervals(v) => (v[k], v[k]),
+        }
+    }
+
+    /// Number of intervals the law covers.
+    pub fn len(&self) -> usize {
+        match &self.speeds {
+            Speeds::Nodes(x) => x.len().saturating_sub(1),
+            Speeds::Intervals(v) => v.len(),
+        }
+    }
+
+    /// Whether the law covers no interval (a move that stays where it is).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Interval by interval along `path` (the path it was planned on), with
+    /// each one's start time summed on the way.
+    pub fn intervals<'a>(
+        &'a self,
+        path: &'a JointPath,
+    ) -> impl Iterator<Item = IntervalTiming> + 'a {
+        let mut t = 0.0;
+        (0..self.len()).map(move |k| {
+            let (a, b) = self.speeds_of(k);
+            let (v_start, v_end) = (a / self.slowdown, b / self.slowdown);
+            let duration = 2.0 * path.interval_length(k) / (v_start + v_end);
+            let iv = IntervalTiming {
                 t_start: t,
                 duration,
                 v_start,
                 v_end,
-            });
+            };
             t += duration;
-        }
-        Ok(Timing { intervals })
+            iv
+        })
     }
 
     /// Runs the same path `factor` (≥ 1) times slower: every velocity is
     /// divided by it and every acceleration by its square.
     pub fn stretch(&mut self, factor: f64) {
-        for iv in &mut self.intervals {
-            iv.t_start *= factor;
-            iv.duration *= factor;
-            iv.v_start /= factor;
-            iv.v_end /= factor;
-        }
+        self.slowdown *= factor;
+        self.duration *= factor;
     }
 
     /// Total duration, seconds.
     pub fn duration(&self) -> f64 {
-        self.intervals
-            .last()
-            .map_or(0.0, |last| last.t_start + last.duration)
+        self.duration
     }
 }
 
@@ -87,18 +181,50 @@ impl IntervalTiming {
 mod tests {
     use super::*;
 
+    fn line(lengths: &[f64]) -> JointPath {
+        let mut lambda = vec![0.0];
+        for l in lengths {
+            lambda.push(lambda.last().unwrap() + l);
+        }
+        JointPath {
+            q: lambda.iter().map(|&l| [l, 0.0, 0.0]).collect(),
+            segment: vec![0; lambda.len()],
+            corners: Vec::new(),
+            lambda,
+        }
+    }
+
     #[test]
     fn constant_acceleration_interval_covers_its_length() {
-        let t = Timing::from_speeds([2.0].into_iter(), [(0.0, 2.0)].into_iter()).unwrap();
+        let path = line(&[2.0]);
+        let t = Timing::from_nodes(&path, vec![0.0, 4.0]).unwrap();
         assert_eq!(t.duration(), 2.0);
-        let iv = t.intervals[0];
+        let iv = t.intervals(&path).next().unwrap();
+        assert_eq!((iv.v_start, iv.v_end), (0.0, 2.0));
         assert!((iv.fraction_at(1.0) - 0.25).abs() < 1e-12);
         assert_eq!(iv.fraction_at(2.0), 1.0);
     }
 
     #[test]
     fn a_standstill_interval_is_reported() {
-        let r = Timing::from_speeds([1.0, 1.0].into_iter(), [(1.0, 0.0), (0.0, 0.0)].into_iter());
-        assert_eq!(r, Err(1));
+        let path = line(&[1.0, 1.0]);
+        let r = Timing::from_nodes(&path, vec![1.0, 0.0, 0.0]);
+        assert_eq!(r.map_err(|(k, _)| k), Err(1));
+        assert_eq!(Timing::from_interval_speeds(&path, vec![1.0, 0.0]), Err(1));
+    }
+
+    /// A stretch slows every interval alike, and the start times add up to
+    /// the duration.
+    #[test]
+    fn a_stretch_divides_every_speed() {
+        let path = line(&[1.0, 2.0, 1.0]);
+        let mut t = Timing::from_interval_speeds(&path, vec![1.0, 2.0, 0.5]).unwrap();
+        assert_eq!(t.duration(), 4.0);
+        t.stretch(2.0);
+        let ivs: Vec<_> = t.intervals(&path).collect();
+        assert_eq!(ivs[1].v_start, 1.0);
+        assert_eq!(ivs[2].t_start, 4.0);
+        let end = ivs[2].t_start + ivs[2].duration;
+        assert_eq!(end, t.duration());
     }
 }

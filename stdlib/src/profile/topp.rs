@@ -16,7 +16,7 @@
 //! is a tiny 2-D linear programme, solved exactly by a Newton
 //! search on the active constraints instead of a general LP solver.
 
-use crate::joint_path::{Derivatives, JointPath};
+use crate::joint_path::{Derivatives, IntervalEnds, JointPath};
 use crate::robot::MotionLimits;
 
 /// One constraint α·u + β·x ≤ γ.
@@ -169,13 +169,62 @@ pub fn with_stops(path: &JointPath, mut cap: Vec<f64>) -> Vec<f64> {
     cap
 }
 
+/// The bound on x = λ̇² at every node that a time-optimal motion keeps under.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Caps {
+    /// Given per node, the stops already zero ([`with_stops`]).
+    Given(Vec<f64>),
+    /// The joints' velocity limits at each node's own tangent (collocated,
+    /// as [`IntervalBounds::collocated_node_bound`]), zero at the stops,
+    /// times `lowered` where a retiming lowered them (empty until then: 1
+    /// everywhere). Each pass computes them from the tangent it has in hand
+    /// at the node, where storing them cost 8 bytes a sample.
+    ///
+    /// [`IntervalBounds::collocated_node_bound`]: super::limits::IntervalBounds::collocated_node_bound
+    VelocityLimits { lowered: Vec<f64> },
+}
+
+impl Caps {
+    /// The cap at node `i` (not the last), whose tangent is `slope`.
+    fn at(&self, path: &JointPath, limits: &MotionLimits, i: usize, slope: &[f64; 3]) -> f64 {
+        match self {
+            Caps::Given(cap) => cap[i],
+            Caps::VelocityLimits { lowered } => {
+                if i == 0 || path.is_corner(i) {
+                    return 0.0;
+                }
+                let v = (0..3)
+                    .map(|j| limits.vmax[j] / slope[j].abs())
+                    .fold(f64::INFINITY, f64::min);
+                v * v * lowered.get(i).copied().unwrap_or(1.0)
+            }
+        }
+    }
+
+    /// Multiplies the caps of `nodes` by `factor` (of `path`'s nodes).
+    pub fn lower(&mut self, path: &JointPath, nodes: std::ops::RangeInclusive<usize>, factor: f64) {
+        let cap = match self {
+            Caps::Given(cap) => cap,
+            Caps::VelocityLimits { lowered } => {
+                if lowered.is_empty() {
+                    *lowered = vec![1.0; path.lambda.len()];
+                }
+                lowered
+            }
+        };
+        for x in &mut cap[nodes] {
+            *x *= factor;
+        }
+    }
+}
+
 /// The time-optimal rest-to-rest motion under the velocity bound `cap`
-/// (x ≤ cap_i, stops already zero: [`with_stops`]) and the joint
+/// and the joint
 /// acceleration limits, scaled per interval by `scale` (1 everywhere but
 /// where a retiming tightened them; empty: 1 everywhere).
 pub fn time_optimal(
     path: &JointPath,
-    cap: &[f64],
+    cap: &Caps,
     limits: &MotionLimits,
     scale: &[f64],
 ) -> TimeOptimal {
@@ -185,8 +234,23 @@ pub fn time_optimal(
         controllable: vec![0.0; n + 1],
     };
     t.backward(path, cap, limits, scale, n, None);
-    t.forward(path, limits, scale, 0, None);
+    t.forward(path, limits, scale, 0, None, None);
     t
+}
+
+/// The values of x a [`TimeOptimal::resolve`] overwrote, from node `first`
+/// on: what puts the solution back as it was when the new one cannot be
+/// used, without a copy of the whole solution beforehand.
+pub struct Overwritten {
+    first: usize,
+    old: Vec<f64>,
+}
+
+impl Overwritten {
+    /// Puts the overwritten values back into `x`.
+    pub fn restore(&self, x: &mut [f64]) {
+        x[self.first..self.first + self.old.len()].copy_from_slice(&self.old);
+    }
 }
 
 impl TimeOptimal {
@@ -196,23 +260,31 @@ impl TimeOptimal {
     /// pass rejoins the old motion at the first node where it meets it
     /// again: both passes stop there, since from equal inputs the rest is
     /// the same. A local retiming then costs its stretch, not the path.
+    /// Returns the values of x it overwrote.
     pub fn resolve(
         &mut self,
         path: &JointPath,
-        cap: &[f64],
+        cap: &Caps,
         limits: &MotionLimits,
         scale: &[f64],
         (first, last): (usize, usize),
-    ) {
+    ) -> Overwritten {
         let n = path.intervals();
         let changed_from = self.backward(path, cap, limits, scale, (last + 2).min(n), Some(first));
+        let from = changed_from.saturating_sub(1);
+        let mut overwritten = Overwritten {
+            first: from + 1,
+            old: Vec::new(),
+        };
         self.forward(
             path,
             limits,
             scale,
-            changed_from.saturating_sub(1),
+            from,
             Some(last + 1),
+            Some(&mut overwritten.old),
         );
+        overwritten
     }
 
     /// Controllable sets from node `top` − 1 down to 0 (hi_n = 0, rest at
@@ -221,16 +293,19 @@ impl TimeOptimal {
     fn backward(
         &mut self,
         path: &JointPath,
-        cap: &[f64],
+        cap: &Caps,
         limits: &MotionLimits,
         scale: &[f64],
         top: usize,
         settle_below: Option<usize>,
     ) -> usize {
         let mut planes = [HalfPlane::default(); MAX_CONSTRAINTS];
+        let mut ends_of = IntervalEnds::new(path);
         for i in (0..top).rev() {
-            let m = self.interval_planes(path, limits, scale, i, &mut planes);
-            let new = largest_feasible_x(&planes[..m], cap[i]);
+            let ends = ends_of.of(i);
+            let cap = cap.at(path, limits, i, &ends.0.0);
+            let m = self.interval_planes(path, limits, scale, (i, ends), &mut planes);
+            let new = largest_feasible_x(&planes[..m], cap);
             if settle_below.is_some_and(|a| i < a) && new == self.controllable[i] {
                 return i + 1;
             }
@@ -241,7 +316,8 @@ impl TimeOptimal {
 
     /// The greatest admissible acceleration at every node from `from` on,
     /// staying controllable. With `rejoin_after = Some(b)`, stops after node
-    /// `b` at the first node where the motion is as before.
+    /// `b` at the first node where the motion is as before. With `old`,
+    /// keeps there the values it overwrites, in order.
     fn forward(
         &mut self,
         path: &JointPath,
@@ -249,35 +325,41 @@ impl TimeOptimal {
         scale: &[f64],
         from: usize,
         rejoin_after: Option<usize>,
+        mut old: Option<&mut Vec<f64>>,
     ) {
         let mut planes = [HalfPlane::default(); MAX_CONSTRAINTS];
+        let mut ends_of = IntervalEnds::new(path);
         for i in from..path.intervals() {
-            let m = self.interval_planes(path, limits, scale, i, &mut planes);
+            let ends = ends_of.of(i);
+            let m = self.interval_planes(path, limits, scale, (i, ends), &mut planes);
             let u = max_u(&planes[..m], self.x[i]);
             let next = self.x[i] + 2.0 * path.interval_length(i) * u;
             let next = next.clamp(0.0, self.controllable[i + 1]);
             if rejoin_after.is_some_and(|b| i + 1 > b) && next == self.x[i + 1] {
                 return;
             }
+            if let Some(old) = old.as_deref_mut() {
+                old.push(self.x[i + 1]);
+            }
             self.x[i + 1] = next;
         }
     }
 
-    /// The constraints of interval `i`, ending inside the next node's
-    /// controllable set.
+    /// The constraints of interval `i` with its `ends`, ending inside the
+    /// next node's controllable set.
     fn interval_planes(
         &self,
         path: &JointPath,
         limits: &MotionLimits,
         scale: &[f64],
-        i: usize,
+        (i, ends): (usize, (Derivatives, Derivatives)),
         planes: &mut [HalfPlane; MAX_CONSTRAINTS],
     ) -> usize {
         let next = (0.0, self.controllable[i + 1]);
         constraints(
             path,
             limits,
-            path.interval_ends(i),
+            ends,
             (i, scale.get(i).copied().unwrap_or(1.0)),
             next,
             planes,
@@ -289,7 +371,7 @@ impl TimeOptimal {
 /// zero) and the (scaled) acceleration limits.
 pub fn controllable(
     path: &JointPath,
-    cap: &[f64],
+    cap: &Caps,
     limits: &MotionLimits,
     scale: &[f64],
 ) -> Vec<f64> {
@@ -309,7 +391,7 @@ mod tests {
     use crate::robot::{MotionLimits, Robot};
 
     /// fig3 sampled at 0.5 rad/s and 1 rad/s², with its caps and stops.
-    fn fig3_at_the_limits() -> (JointPath, MotionLimits, Vec<f64>) {
+    fn fig3_at_the_limits() -> (JointPath, MotionLimits, Caps) {
         let robot = Robot {
             limits: MotionLimits {
                 vmax: [0.5; 3],
@@ -320,7 +402,7 @@ mod tests {
         let jp = JointPath::sample(&robot, &fig3_path().unwrap(), &robot.home).unwrap();
         let bounds =
             super::super::limits::IntervalBounds::collocated_node_bounds(&jp, &robot.limits);
-        let cap = with_stops(&jp, bounds);
+        let cap = Caps::Given(with_stops(&jp, bounds));
         (jp, robot.limits, cap)
     }
 
@@ -366,6 +448,45 @@ mod tests {
         let whole = time_optimal(&jp, &cap, limits, &scale);
         assert_eq!(local.x, whole.x);
         assert_eq!(local.controllable, whole.controllable);
+    }
+
+    /// Caps computed as the passes reach each node are the stored
+    /// collocated velocity bounds with their stops, to the bit; and a
+    /// lowered stretch lowers both alike.
+    #[test]
+    fn velocity_caps_on_the_fly_equal_the_stored_ones() {
+        let (jp, limits, mut stored) = fig3_at_the_limits();
+        let mut on_the_fly = Caps::VelocityLimits {
+            lowered: Vec::new(),
+        };
+        for _ in 0..2 {
+            let a = time_optimal(&jp, &stored, &limits, &[]);
+            let b = time_optimal(&jp, &on_the_fly, &limits, &[]);
+            assert_eq!(a, b);
+            let n = jp.intervals();
+            stored.lower(&jp, n / 2..=n / 2 + 3, 0.5);
+            on_the_fly.lower(&jp, n / 2..=n / 2 + 3, 0.5);
+        }
+    }
+
+    /// What a re-solve overwrote puts the solution back bit for bit: the
+    /// time law a retiming that cannot be used leaves as it was.
+    #[test]
+    fn a_resolve_can_be_undone() {
+        let (jp, limits, cap) = fig3_at_the_limits();
+        let n = jp.intervals();
+        let before = time_optimal(&jp, &cap, &limits, &[]);
+        let mut t = before.clone();
+        let mut scale = vec![1.0; n];
+        // The first millimetres, where the motion accelerates from rest.
+        let stretch = (1, 5);
+        for k in &mut scale[stretch.0..=stretch.1] {
+            *k *= 0.5;
+        }
+        let overwritten = t.resolve(&jp, &cap, &limits, &scale, stretch);
+        assert_ne!(t.x, before.x);
+        overwritten.restore(&mut t.x);
+        assert_eq!(t.x, before.x);
     }
 
     /// A joint whose θ' is all but zero at a node bounds x alone (θ''x ≤ a);
