@@ -9,6 +9,11 @@
 //! duration of the move the compiler really makes at that resolution
 //! (`compiled_duration`: retimed where the DDA samples needed it, before
 //! rounding up to whole cycles).
+//!
+//! `topp_paths STEP zigzag LEGS` gives instead the one zigzag raster of
+//! `scripts/throughput_compare.py` (issue 14's bar against toppra's solve):
+//! legs of 400 mm from y = 350 to 750 mm, 0.2 mm apart, as
+//! `runtime/benches/samples.rs` writes it in a script.
 
 use nalgebra::Vector3;
 use pmo_stdlib::compiler::MotionCompiler;
@@ -108,6 +113,18 @@ fn paths() -> Vec<(&'static str, Path, bool)> {
     ]
 }
 
+/// The zigzag of `legs` legs of `scripts/throughput_compare.py`.
+fn zigzag(legs: usize) -> Path {
+    let mut b = PathBuilder::new(planar_mm(350.0, 100.0));
+    for i in 0..legs {
+        let y = if i % 2 == 0 { 750.0 } else { 350.0 };
+        let row = (i % 1000) as f64;
+        b.line_to(planar_mm(y, 100.0 + row * 0.2)).unwrap();
+        b.line_to(planar_mm(y, 100.0 + (row + 1.0) * 0.2)).unwrap();
+    }
+    b.build().unwrap()
+}
+
 fn robot(step: f64, space: bool) -> Robot {
     let mut robot = Robot {
         limits: MotionLimits {
@@ -134,13 +151,18 @@ fn compiled_duration(robot: &Robot, path: &Path, space: bool) -> f64 {
 }
 
 fn main() {
-    let step: f64 = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0.5e-3);
+    let args: Vec<String> = std::env::args().collect();
+    let step: f64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(0.5e-3);
+    let cases = match (args.get(2).map(String::as_str), args.get(3)) {
+        (Some("zigzag"), Some(legs)) => {
+            let legs = legs.parse().expect("a number of legs");
+            vec![("zigzag", zigzag(legs), false)]
+        }
+        _ => paths(),
+    };
     let dynamics = Puma560Dynamics::default();
     let mut out = Vec::new();
-    for (name, path, space) in paths() {
+    for (name, path, space) in cases {
         let robot = robot(step, space);
         let start = joint_path::solve(&robot, &path.start(), &robot.home).expect("reachable start");
         let jp = JointPath::sample(&robot, &path, &start).expect("reachable path");
@@ -160,8 +182,9 @@ fn main() {
         // The blended seam's joint path has 38 jumps of q'' (where its blend
         // arcs meet its lines): one C² spline through all the samples
         // overshoots at each, so toppra gets a spline per segment, joined
-        // at the segments' boundary samples (`breaks`).
-        let breaks: Vec<usize> = if name.contains("blended") {
+        // at the segments' boundary samples (`breaks`). So does the
+        // zigzag, whose every boundary is a corner.
+        let breaks: Vec<usize> = if name.contains("blended") || name == "zigzag" {
             (1..jp.lambda.len())
                 .filter(|&i| jp.segment[i] != jp.segment[i - 1])
                 .collect()

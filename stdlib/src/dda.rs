@@ -102,20 +102,48 @@ pub struct CycleSamples {
 /// by its square, so no limit the plan respected can be broken by it.
 pub fn sample(path: &JointPath, timing: &Timing, period: f64) -> CycleSamples {
     let duration = timing.duration();
-    let n = cycles_for(duration, period);
+    let n = cycles_for(duration, period) as usize;
     let mut out = CycleSamples {
-        q: Vec::with_capacity(n as usize),
-        lambda: Vec::with_capacity(n as usize),
+        q: vec![[0.0; 3]; n],
+        lambda: vec![0.0; n],
     };
+    // A long move's second half of cycles on a second thread: each cycle
+    // depends on the time law alone.
+    let half = if n >= PARALLEL_CYCLES { n / 2 } else { n };
+    let (q_low, q_high) = out.q.split_at_mut(half);
+    let (l_low, l_high) = out.lambda.split_at_mut(half);
+    let fill = |first, q, lambda| fill(path, timing, (duration, n), first, q, lambda);
+    std::thread::scope(|scope| {
+        if !q_high.is_empty() {
+            scope.spawn(|| fill(half, q_high, l_high));
+        }
+        fill(0, q_low, l_low);
+    });
+    out
+}
+
+/// Cycles from which [`sample`] shares the work with a second thread.
+const PARALLEL_CYCLES: usize = 20_000;
+
+/// Cycles `first + 1 ..= first + q.len()` of the `n` of a move lasting
+/// `duration` into `q` and `lambda`; the last of all is the path's end.
+fn fill(
+    path: &JointPath,
+    timing: &Timing,
+    (duration, n): (f64, usize),
+    first: usize,
+    q: &mut [[f64; 3]],
+    lambda: &mut [f64],
+) {
     let mut intervals = timing.intervals(path).enumerate();
     let mut current = intervals.next();
-    for j in 1..=n {
+    for (slot, (q, l)) in q.iter_mut().zip(lambda).enumerate() {
+        let j = first + slot + 1;
         let t = duration * j as f64 / n as f64;
         let Some((mut k, mut iv)) = current.filter(|_| j < n) else {
-            out.q
-                .push(*path.q.last().expect("a planned path has samples"));
-            out.lambda.push(path.length());
-            break;
+            *q = *path.q.last().expect("a planned path has samples");
+            *l = path.length();
+            continue;
         };
         while iv.t_start + iv.duration < t {
             let Some(next) = intervals.next() else { break };
@@ -123,11 +151,9 @@ pub fn sample(path: &JointPath, timing: &Timing, period: f64) -> CycleSamples {
             current = Some(next);
         }
         let f = iv.fraction_at(t - iv.t_start);
-        out.q.push(path.interpolate(k, f));
-        out.lambda
-            .push(path.lambda[k] + f * path.interval_length(k));
+        *q = path.interpolate(k, f);
+        *l = path.lambda[k] + f * path.interval_length(k);
     }
-    out
 }
 
 #[cfg(test)]

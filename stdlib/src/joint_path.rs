@@ -307,28 +307,38 @@ impl JointPath {
 
     /// Samples `path` at `robot.resolution` and solves the inverse kinematics
     /// at every sample, starting the configuration choice from `start`.
+    ///
+    /// Where the configuration is fixed, so that no sample's solution
+    /// depends on the one before, a long path's second half is solved on a
+    /// second thread: the inverse kinematics were a quarter of a long
+    /// compile (issue 14's throughput).
     pub fn sample(robot: &Robot, path: &Path, start: &[f64; 3]) -> Result<JointPath, Located> {
         let count = path.sample_count(robot.resolution).map_err(Located::from)?;
-        let mut out = JointPath {
-            lambda: Vec::with_capacity(count),
-            q: Vec::with_capacity(count),
-            segment: Vec::with_capacity(count),
-            corners: Vec::new(),
-        };
-        let mut previous = *start;
-        path.for_each_point(robot.resolution, |lambda, point, segment| {
-            let located = |e| Located::at(e, segment, lambda);
-            let q = solve(robot, &point, &previous).map_err(located)?;
-            if !out.q.is_empty() {
-                check_continuity(&previous, &q).map_err(located)?;
+        let mut out = if count >= PARALLEL_SAMPLES && ignores_previous(robot) {
+            let half = count / 2;
+            let (first, second) = std::thread::scope(|scope| {
+                let second = scope
+                    .spawn(|| solve_samples(robot, path, half..usize::MAX, start, count - half));
+                let first = solve_samples(robot, path, 0..half, start, count);
+                let second = second
+                    .join()
+                    .unwrap_or_else(|p| std::panic::resume_unwind(p));
+                (first, second)
+            });
+            // The first error along the path is the one to report.
+            let mut out = first?;
+            let second = second?;
+            if let (Some(a), Some(&b)) = (out.q.last(), second.q.first()) {
+                let (segment, lambda) = (second.segment[0] as usize, second.lambda[0]);
+                check_continuity(a, &b).map_err(|e| Located::at(e, segment, lambda))?;
             }
-            out.lambda.push(lambda);
-            out.q.push(q);
-            out.segment
-                .push(u32::try_from(segment).expect("fewer segments than samples"));
-            previous = q;
-            Ok::<(), Located>(())
-        })?;
+            out.lambda.extend_from_slice(&second.lambda);
+            out.q.extend_from_slice(&second.q);
+            out.segment.extend_from_slice(&second.segment);
+            out
+        } else {
+            solve_samples(robot, path, 0..usize::MAX, start, count)?
+        };
         // Segment boundaries are samples exactly, so a corner's λ is found as is.
         for corner in path.corners() {
             if let Ok(i) = out.lambda.binary_search_by(|l| l.total_cmp(&corner.lambda)) {
@@ -375,6 +385,54 @@ impl<'a> IntervalEnds<'a> {
     }
 }
 
+/// Samples from which the inverse kinematics are shared with a second
+/// thread: below, starting it costs more than it saves.
+const PARALLEL_SAMPLES: usize = 20_000;
+
+/// The joint path of `path`'s samples `range` (by index, in order), with
+/// room for `capacity` samples: each sample's inverse kinematics, the
+/// configuration chosen from the sample before (the first from `start`),
+/// and the joints checked for jumps between them.
+fn solve_samples(
+    robot: &Robot,
+    path: &Path,
+    range: std::ops::Range<usize>,
+    start: &[f64; 3],
+    capacity: usize,
+) -> Result<JointPath, Located> {
+    let mut out = JointPath {
+        lambda: Vec::with_capacity(capacity),
+        q: Vec::with_capacity(capacity),
+        segment: Vec::with_capacity(capacity),
+        corners: Vec::new(),
+    };
+    let mut previous = *start;
+    path.for_each_point_in(robot.resolution, range, |lambda, point, segment| {
+        let located = |e| Located::at(e, segment, lambda);
+        let q = solve(robot, &point, &previous).map_err(located)?;
+        if !out.q.is_empty() {
+            check_continuity(&previous, &q).map_err(located)?;
+        }
+        out.lambda.push(lambda);
+        out.q.push(q);
+        out.segment
+            .push(u32::try_from(segment).expect("fewer segments than samples"));
+        previous = q;
+        Ok::<(), Located>(())
+    })?;
+    Ok(out)
+}
+
+/// Whether [`solve`] gives each point the same joint angles whatever the
+/// previous ones were (a fixed configuration, not `auto`).
+fn ignores_previous(robot: &Robot) -> bool {
+    match (robot.workspace, robot.elbow) {
+        (Workspace::Plane, Choice::Fixed(_)) => true,
+        (Workspace::Space, _) => robot.fixed_space_indicators().is_some(),
+        (Workspace::Plane, Choice::Auto) => false,
+    }
+}
+
 /// The largest joint motion between two path samples, radians: more is not a
 /// path followed but a jump of the configuration (the wrist centre passing
 /// next to the joint-1 axis, where θ1 swings through a half turn), which no
@@ -407,5 +465,64 @@ pub fn solve(
         (Workspace::Plane, Choice::Auto) => kin
             .inverse_planar_auto(point.y, point.z, previous)
             .map(|(q, _)| q),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::PathBuilder;
+    use crate::reference::{paper_robot, planar_mm};
+
+    /// Three legs of 400 mm in reach, then a line to `end_y` mm.
+    fn raster_then(end_y: f64) -> Path {
+        let mut b = PathBuilder::new(planar_mm(350.0, 100.0));
+        for (i, y) in [750.0, 350.0, 750.0].into_iter().enumerate() {
+            b.line_to(planar_mm(y, 100.0 + i as f64)).unwrap();
+        }
+        b.line_to(planar_mm(end_y, 103.0)).unwrap();
+        b.build().unwrap()
+    }
+
+    /// The two halves solved apart join into the path solved in one go, bit
+    /// for bit; an unreachable point in the second half, or in both, is the
+    /// error of one go.
+    #[test]
+    fn a_path_solved_in_halves_is_the_path_solved_in_one_go() {
+        let robot = Robot {
+            resolution: 0.05e-3,
+            ..paper_robot()
+        };
+        assert!(ignores_previous(&robot));
+        let one_go = |path: &Path| {
+            let start = solve(&robot, &path.start(), &robot.home).unwrap();
+            let count = path.sample_count(robot.resolution).unwrap();
+            assert!(count >= PARALLEL_SAMPLES, "{count} samples");
+            let whole = solve_samples(&robot, path, 0..usize::MAX, &start, count);
+            (whole, JointPath::sample(&robot, path, &start))
+        };
+        let (whole, halves) = one_go(&raster_then(350.0));
+        let mut whole = whole.unwrap();
+        let halves = halves.unwrap();
+        whole.corners = halves.corners.clone();
+        assert_eq!(whole, halves);
+        // Out of reach from about 850 mm: past the middle sample.
+        let far = raster_then(2000.0);
+        let (whole, halves) = one_go(&far);
+        let whole = whole.unwrap_err();
+        let middle = far.sample(robot.resolution).unwrap().len() / 2;
+        let at = whole.at.expect("located").lambda;
+        assert!(at > far.sample(robot.resolution).unwrap()[middle], "{at}");
+        assert_eq!(format!("{whole:?}"), format!("{:?}", halves.unwrap_err()));
+        // Out of reach in the first leg too: its error comes first.
+        let mut b = PathBuilder::new(planar_mm(350.0, 100.0));
+        b.line_to(planar_mm(2000.0, 100.0)).unwrap();
+        b.line_to(planar_mm(2000.0, 900.0)).unwrap();
+        let both = b.build().unwrap();
+        let start = solve(&robot, &both.start(), &robot.home).unwrap();
+        let count = both.sample_count(robot.resolution).unwrap();
+        let whole = solve_samples(&robot, &both, 0..usize::MAX, &start, count).unwrap_err();
+        let halves = JointPath::sample(&robot, &both, &start).unwrap_err();
+        assert_eq!(format!("{whole:?}"), format!("{halves:?}"));
     }
 }

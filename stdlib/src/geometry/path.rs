@@ -308,12 +308,31 @@ impl Path {
     pub fn for_each_point<E: From<GeometryError>>(
         &self,
         step: f64,
+        visit: impl FnMut(f64, Point, usize) -> Result<(), E>,
+    ) -> Result<(), E> {
+        self.for_each_point_in(step, 0..usize::MAX, visit)
+    }
+
+    /// [`Self::for_each_point`] for the samples `range` alone (by index, in
+    /// order): the samples before it are walked but no point is made.
+    pub fn for_each_point_in<E: From<GeometryError>>(
+        &self,
+        step: f64,
+        range: std::ops::Range<usize>,
         mut visit: impl FnMut(f64, Point, usize) -> Result<(), E>,
     ) -> Result<(), E> {
         self.plan(step)?;
         let segments = &self.segments;
         let mut result = Ok(());
+        let mut index = 0;
         self.walk(step, |lambda, i, s| {
+            index += 1;
+            if index <= range.start {
+                return ControlFlow::Continue(());
+            }
+            if index > range.end {
+                return ControlFlow::Break(());
+            }
             match visit(lambda, segments[i].point_at(s), i) {
                 Ok(()) => ControlFlow::Continue(()),
                 Err(e) => {

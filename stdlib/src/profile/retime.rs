@@ -184,33 +184,50 @@ const SPEED_BOUND_POINTS: usize = 1000;
 /// planner's peak) and the acceleration-feasible bound (the controllable
 /// set, when acceleration is limited), thinned to at most
 /// [`SPEED_BOUND_POINTS`] by keeping the lowest point of each stretch, so
-/// that every dip stays visible.
+/// that every dip stays visible. On a long path the second half of the
+/// stretches is computed on a second thread: a tangent at every node was a
+/// tenth of a long compile's one thread.
 pub fn speed_bounds(
     path: &JointPath,
-    velocity_cap: impl Fn(usize) -> f64,
+    velocity_cap: impl Fn(usize) -> f64 + Sync,
     feasible: Option<&[f64]>,
 ) -> Vec<SpeedBound> {
     let n = path.lambda.len();
     let bin = n.div_ceil(SPEED_BOUND_POINTS).max(1);
-    (0..n)
-        .step_by(bin)
-        .filter_map(|first| {
-            let range = first..(first + bin).min(n);
-            let (low, cap) = range
-                .clone()
-                .map(|i| (i, velocity_cap(i)))
-                .min_by(|a, b| a.1.total_cmp(&b.1))?;
-            let velocity_limit = cap.sqrt();
-            let feasible = match feasible {
-                Some(f) => range.map(|i| f[i]).fold(f64::INFINITY, f64::min).sqrt(),
-                None => velocity_limit,
-            };
-            // A joint that does not move sets no bound: nothing to draw.
-            velocity_limit.is_finite().then_some(SpeedBound {
-                lambda: path.lambda[low],
-                velocity_limit,
-                feasible: feasible.min(velocity_limit),
-            })
+    let bins = n.div_ceil(bin);
+    let stretch = |b: usize| {
+        let range = b * bin..((b + 1) * bin).min(n);
+        let (low, cap) = range
+            .clone()
+            .map(|i| (i, velocity_cap(i)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let velocity_limit = cap.sqrt();
+        let feasible = match feasible {
+            Some(f) => range.map(|i| f[i]).fold(f64::INFINITY, f64::min).sqrt(),
+            None => velocity_limit,
+        };
+        // A joint that does not move sets no bound: nothing to draw.
+        velocity_limit.is_finite().then_some(SpeedBound {
+            lambda: path.lambda[low],
+            velocity_limit,
+            feasible: feasible.min(velocity_limit),
         })
-        .collect()
+    };
+    if n < PARALLEL_NODES {
+        return (0..bins).filter_map(stretch).collect();
+    }
+    let half = bins / 2;
+    let (mut low, high) = std::thread::scope(|scope| {
+        let high = scope.spawn(|| (half..bins).filter_map(stretch).collect::<Vec<_>>());
+        let low: Vec<_> = (0..half).filter_map(stretch).collect();
+        (
+            low,
+            high.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+        )
+    });
+    low.extend(high);
+    low
 }
+
+/// Nodes from which [`speed_bounds`] shares the work with a second thread.
+const PARALLEL_NODES: usize = 20_000;

@@ -18,6 +18,7 @@
 
 use crate::joint_path::{Derivatives, IntervalEnds, JointPath};
 use crate::robot::MotionLimits;
+use std::ops::Range;
 
 /// One constraint α·u + β·x ≤ γ.
 #[derive(Clone, Copy, Default)]
@@ -233,9 +234,55 @@ pub fn time_optimal(
         x: vec![0.0; n + 1],
         controllable: vec![0.0; n + 1],
     };
-    t.backward(path, cap, limits, scale, n, None);
-    t.forward(path, limits, scale, 0, None, None);
+    let solve = |w: &mut Window, backward: Range<usize>, forward: Range<usize>| {
+        w.backward(path, cap, limits, scale, backward, None);
+        w.forward(path, limits, scale, forward, None, None);
+    };
+    match middle_stop(path, n) {
+        // x = 0 at a stop whatever comes before or after it (its cap is
+        // zero), so the stretches on either side are solved apart, on two
+        // threads, each from or to rest there: the same numbers as one
+        // pass, in about half the time.
+        Some(c) => {
+            let (x_low, x_high) = t.x.split_at_mut(c);
+            let (k_low, k_high) = t.controllable.split_at_mut(c + 1);
+            let mut low = Window::new(0, x_low, 0, k_low);
+            let mut high = Window::new(c, x_high, c + 1, k_high);
+            std::thread::scope(|scope| {
+                scope.spawn(|| solve(&mut high, c + 1..n, c..n));
+                solve(&mut low, 0..c, 0..c - 1);
+            });
+        }
+        None => solve(&mut t.window(), 0..n, 0..n),
+    }
     t
+}
+
+/// Intervals from which a time-optimal solve is split at a stop between
+/// two threads.
+const PARALLEL_INTERVALS: usize = 40_000;
+
+/// A corner of a long path between its second and third quarter, nearest
+/// its middle, if it has one.
+fn middle_stop(path: &JointPath, n: usize) -> Option<usize> {
+    if n < PARALLEL_INTERVALS {
+        return None;
+    }
+    path.corners
+        .iter()
+        .copied()
+        .filter(|&c| c > n / 4 && c < 3 * n / 4)
+        .min_by_key(|&c| c.abs_diff(n / 2))
+}
+
+/// The x and controllable sets of the nodes a pass works on: x of nodes
+/// `x_first..`, the controllable sets of nodes `k_first..` (a stretch solved
+/// on its own thread owns its part of each).
+struct Window<'a> {
+    x_first: usize,
+    x: &'a mut [f64],
+    k_first: usize,
+    controllable: &'a mut [f64],
 }
 
 /// The values of x a [`TimeOptimal::resolve`] overwrote, from node `first`
@@ -254,6 +301,11 @@ impl Overwritten {
 }
 
 impl TimeOptimal {
+    /// The whole solution as one window.
+    fn window(&mut self) -> Window<'_> {
+        Window::new(0, &mut self.x, 0, &mut self.controllable)
+    }
+
     /// Solves again after `cap` or `scale` changed on intervals
     /// `first..=last` only. Below them the controllable sets change only
     /// until a node's set comes out as before, and after them the forward
@@ -270,92 +322,115 @@ impl TimeOptimal {
         (first, last): (usize, usize),
     ) -> Overwritten {
         let n = path.intervals();
-        let changed_from = self.backward(path, cap, limits, scale, (last + 2).min(n), Some(first));
+        let mut w = self.window();
+        let changed_from = w.backward(path, cap, limits, scale, 0..(last + 2).min(n), Some(first));
         let from = changed_from.saturating_sub(1);
         let mut overwritten = Overwritten {
             first: from + 1,
             old: Vec::new(),
         };
-        self.forward(
+        w.forward(
             path,
             limits,
             scale,
-            from,
+            from..n,
             Some(last + 1),
             Some(&mut overwritten.old),
         );
         overwritten
     }
+}
 
-    /// Controllable sets from node `top` − 1 down to 0 (hi_n = 0, rest at
-    /// the end). With `settle_below = Some(a)`, stops below node `a` at the
-    /// first node whose set is unchanged. Returns the lowest node recomputed.
+impl<'a> Window<'a> {
+    fn new(x_first: usize, x: &'a mut [f64], k_first: usize, controllable: &'a mut [f64]) -> Self {
+        Window {
+            x_first,
+            x,
+            k_first,
+            controllable,
+        }
+    }
+
+    fn x(&mut self, i: usize) -> &mut f64 {
+        &mut self.x[i - self.x_first]
+    }
+
+    fn controllable(&mut self, i: usize) -> &mut f64 {
+        &mut self.controllable[i - self.k_first]
+    }
+
+    /// Controllable sets of the starts of `intervals`, from the last down
+    /// (that of the node after them as it is: 0 at the end, rest there).
+    /// With `settle_below = Some(a)`, stops below node `a` at the first node
+    /// whose set is unchanged. Returns the lowest node recomputed.
     fn backward(
         &mut self,
         path: &JointPath,
         cap: &Caps,
         limits: &MotionLimits,
         scale: &[f64],
-        top: usize,
+        intervals: Range<usize>,
         settle_below: Option<usize>,
     ) -> usize {
         let mut planes = [HalfPlane::default(); MAX_CONSTRAINTS];
         let mut ends_of = IntervalEnds::new(path);
-        for i in (0..top).rev() {
+        let bottom = intervals.start;
+        for i in intervals.rev() {
             let ends = ends_of.of(i);
             let cap = cap.at(path, limits, i, &ends.0.0);
             let m = self.interval_planes(path, limits, scale, (i, ends), &mut planes);
             let new = largest_feasible_x(&planes[..m], cap);
-            if settle_below.is_some_and(|a| i < a) && new == self.controllable[i] {
+            if settle_below.is_some_and(|a| i < a) && new == *self.controllable(i) {
                 return i + 1;
             }
-            self.controllable[i] = new;
+            *self.controllable(i) = new;
         }
-        0
+        bottom
     }
 
-    /// The greatest admissible acceleration at every node from `from` on,
-    /// staying controllable. With `rejoin_after = Some(b)`, stops after node
-    /// `b` at the first node where the motion is as before. With `old`,
-    /// keeps there the values it overwrites, in order.
+    /// The greatest admissible acceleration over `intervals`, from the
+    /// first's start on, staying controllable. With `rejoin_after =
+    /// Some(b)`, stops after node `b` at the first node where the motion is
+    /// as before. With `old`, keeps there the values it overwrites, in order.
     fn forward(
         &mut self,
         path: &JointPath,
         limits: &MotionLimits,
         scale: &[f64],
-        from: usize,
+        intervals: Range<usize>,
         rejoin_after: Option<usize>,
         mut old: Option<&mut Vec<f64>>,
     ) {
         let mut planes = [HalfPlane::default(); MAX_CONSTRAINTS];
         let mut ends_of = IntervalEnds::new(path);
-        for i in from..path.intervals() {
+        for i in intervals {
             let ends = ends_of.of(i);
             let m = self.interval_planes(path, limits, scale, (i, ends), &mut planes);
-            let u = max_u(&planes[..m], self.x[i]);
-            let next = self.x[i] + 2.0 * path.interval_length(i) * u;
-            let next = next.clamp(0.0, self.controllable[i + 1]);
-            if rejoin_after.is_some_and(|b| i + 1 > b) && next == self.x[i + 1] {
+            let x = *self.x(i);
+            let u = max_u(&planes[..m], x);
+            let next = x + 2.0 * path.interval_length(i) * u;
+            let next = next.clamp(0.0, *self.controllable(i + 1));
+            if rejoin_after.is_some_and(|b| i + 1 > b) && next == *self.x(i + 1) {
                 return;
             }
             if let Some(old) = old.as_deref_mut() {
-                old.push(self.x[i + 1]);
+                old.push(*self.x(i + 1));
             }
-            self.x[i + 1] = next;
+            *self.x(i + 1) = next;
         }
     }
 
     /// The constraints of interval `i` with its `ends`, ending inside the
     /// next node's controllable set.
     fn interval_planes(
-        &self,
+        &mut self,
         path: &JointPath,
         limits: &MotionLimits,
         scale: &[f64],
         (i, ends): (usize, (Derivatives, Derivatives)),
         planes: &mut [HalfPlane; MAX_CONSTRAINTS],
     ) -> usize {
-        let next = (0.0, self.controllable[i + 1]);
+        let next = (0.0, *self.controllable(i + 1));
         constraints(
             path,
             limits,
@@ -380,7 +455,7 @@ pub fn controllable(
         x: Vec::new(),
         controllable: vec![0.0; n + 1],
     };
-    t.backward(path, cap, limits, scale, n, None);
+    t.window().backward(path, cap, limits, scale, 0..n, None);
     t.controllable
 }
 
@@ -467,6 +542,42 @@ mod tests {
             stored.lower(&jp, n / 2..=n / 2 + 3, 0.5);
             on_the_fly.lower(&jp, n / 2..=n / 2 + 3, 0.5);
         }
+    }
+
+    /// A long path with corners is solved on two threads, split at the
+    /// corner nearest its middle: the same numbers as one pass.
+    #[test]
+    fn a_solve_split_at_a_stop_is_the_solve_in_one_pass() {
+        let robot = Robot {
+            limits: MotionLimits {
+                vmax: [0.5; 3],
+                amax: [Some(1.0); 3],
+            },
+            resolution: 0.05e-3,
+            ..paper_robot()
+        };
+        let mut b = crate::geometry::PathBuilder::new(crate::reference::planar_mm(350.0, 100.0));
+        for i in 0..5 {
+            let y = if i % 2 == 0 { 750.0 } else { 350.0 };
+            b.line_to(crate::reference::planar_mm(y, 100.0 + i as f64))
+                .unwrap();
+        }
+        let jp = JointPath::sample(&robot, &b.build().unwrap(), &robot.home).unwrap();
+        let n = jp.intervals();
+        assert!(middle_stop(&jp, n).is_some(), "{n} intervals");
+        let cap = Caps::VelocityLimits {
+            lowered: Vec::new(),
+        };
+        let split = time_optimal(&jp, &cap, &robot.limits, &[]);
+        let mut one = TimeOptimal {
+            x: vec![0.0; n + 1],
+            controllable: vec![0.0; n + 1],
+        };
+        let mut w = one.window();
+        w.backward(&jp, &cap, &robot.limits, &[], 0..n, None);
+        w.forward(&jp, &robot.limits, &[], 0..n, None, None);
+        assert_eq!(split, one);
+        assert!(split.x.iter().filter(|&&x| x > 0.0).count() > n / 2);
     }
 
     /// What a re-solve overwrote puts the solution back bit for bit: the
