@@ -160,6 +160,40 @@ fn fill(
 mod tests {
     use super::*;
 
+    /// A long move's cycles sampled on two threads are those of one pass
+    /// over them, bit for bit, and end exactly at the path's end.
+    #[test]
+    fn cycles_sampled_in_halves_are_those_of_one_pass() {
+        let n = 5000;
+        let lambda: Vec<f64> = (0..=n).map(|i| i as f64 * 1e-3).collect();
+        let path = JointPath {
+            q: lambda.iter().map(|&l| [l.sin(), l * l, 0.0]).collect(),
+            segment: vec![0; lambda.len()],
+            corners: Vec::new(),
+            lambda,
+        };
+        // Accelerating from rest, then at 0.02 m/s: about 2.5·10⁵ cycles of 1 ms.
+        let x = (0..=n).map(|i| (i as f64 * 1e-4).min(4e-4)).collect();
+        let timing = Timing::from_nodes(&path, x).unwrap();
+        let halves = sample(&path, &timing, 1e-3);
+        let cycles = halves.q.len();
+        assert!(cycles >= 2 * PARALLEL_CYCLES, "{cycles} cycles");
+        let mut one = CycleSamples {
+            q: vec![[0.0; 3]; cycles],
+            lambda: vec![0.0; cycles],
+        };
+        fill(
+            &path,
+            &timing,
+            (timing.duration(), cycles),
+            0,
+            &mut one.q,
+            &mut one.lambda,
+        );
+        assert_eq!(halves, one);
+        assert_eq!(halves.lambda.last(), Some(&path.length()));
+    }
+
     #[test]
     fn fifteen_ms_is_29_ticks() {
         let c = DdaClock::new(PCL832_TICK, 15e-3).unwrap();

@@ -231,3 +231,42 @@ pub fn speed_bounds(
 
 /// Nodes from which [`speed_bounds`] shares the work with a second thread.
 const PARALLEL_NODES: usize = 20_000;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On a path long enough for two threads every kept point is still the
+    /// lowest of its stretch, in order, with the feasible bound of the
+    /// same stretch.
+    #[test]
+    fn speed_bounds_keep_the_lowest_point_of_each_stretch() {
+        let n = 3 * PARALLEL_NODES + 7;
+        let lambda: Vec<f64> = (0..n).map(|i| i as f64 * 1e-4).collect();
+        let path = JointPath {
+            q: vec![[0.0; 3]; n],
+            segment: vec![0; n],
+            corners: Vec::new(),
+            lambda,
+        };
+        let cap = |i: usize| 1.0 + ((i * 7919) % 1009) as f64;
+        let feasible: Vec<f64> = (0..n).map(|i| 0.5 + ((i * 104_729) % 997) as f64).collect();
+        let bounds = speed_bounds(&path, cap, Some(&feasible));
+        let bin = n.div_ceil(SPEED_BOUND_POINTS);
+        assert_eq!(bounds.len(), n.div_ceil(bin));
+        for (b, bound) in bounds.iter().enumerate() {
+            let range = b * bin..((b + 1) * bin).min(n);
+            let low = range
+                .clone()
+                .min_by(|&i, &j| cap(i).total_cmp(&cap(j)))
+                .unwrap();
+            assert_eq!(bound.lambda, path.lambda[low], "stretch {b}");
+            assert_eq!(bound.velocity_limit, cap(low).sqrt());
+            let f = range
+                .map(|i| feasible[i])
+                .fold(f64::INFINITY, f64::min)
+                .sqrt();
+            assert_eq!(bound.feasible, f.min(bound.velocity_limit));
+        }
+    }
+}
