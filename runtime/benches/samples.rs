@@ -15,39 +15,16 @@ mod process;
 /// Samples per leg: 800 intervals along it and the two of the step to the next.
 const PER_LEG: u64 = 802;
 
-/// The raster starts again every this many legs (its first leg runs back
-/// across), so a long scan stays in reach.
+/// The raster starts again every this many legs, as `common/zigzag.pmo.in`
+/// writes it (its first leg runs back across), so a long scan stays in reach.
 const ROWS: u64 = 1000;
 
 /// A zigzag of `legs` legs: the script and its number of path samples.
 fn zigzag(legs: u64) -> (String, u64) {
     let returns = (legs - 1) / ROWS;
-    let source = format!(
-        "robot puma560 {{
-    plane x = -149.09 mm;
-    elbow up;
-    joint 2 {{ vmax 0.5 rad/s; amax 1 rad/s^2; }}
-    joint 3 {{ vmax 0.5 rad/s; amax 1 rad/s^2; }}
-    resolution 0.5 mm;
-}}
-card pcl832 {{
-    dda 15 ms;
-    axis 2 {{ joint 2; gear 107.36; encoder 800;  gain 8; }}
-    axis 3 {{ joint 3; gear 53.69;  encoder 1000; gain 8; }}
-}}
-path z {{
-    from (350 mm, 100 mm);
-    for i in 0..{legs} {{
-        let y = if i % 2 == 0 {{ 750 mm }} else {{ 350 mm }};
-        let row = i % {ROWS};
-        line to (y, 100 mm + row * 0.2 mm);
-        line to (y, 100 mm + (row + 1) * 0.2 mm);
-    }}
-}}
-goto z.start;
-move z time_optimal;
-"
-    );
+    let source = include_str!("common/zigzag.pmo.in")
+        .replace("{legs}", &legs.to_string())
+        .replace("{resolution}", "0.5 mm");
     // A leg that starts the rows again runs back 200 mm as it crosses:
     // 447 mm, 94 samples more.
     (source, legs * PER_LEG + 1 + returns * 94)

@@ -35,31 +35,9 @@ PMO = os.path.join(ROOT, "target", "release", "pmo")
 
 
 def script(legs, resolution):
-    """The zigzag of `topp_paths STEP zigzag LEGS` as a pmo script."""
-    return f"""robot puma560 {{
-    plane x = -149.09 mm;
-    elbow up;
-    joint 2 {{ vmax 0.5 rad/s; amax 1 rad/s^2; }}
-    joint 3 {{ vmax 0.5 rad/s; amax 1 rad/s^2; }}
-    resolution {resolution};
-}}
-card pcl832 {{
-    dda 15 ms;
-    axis 2 {{ joint 2; gear 107.36; encoder 800;  gain 8; }}
-    axis 3 {{ joint 3; gear 53.69;  encoder 1000; gain 8; }}
-}}
-path z {{
-    from (350 mm, 100 mm);
-    for i in 0..{legs} {{
-        let y = if i % 2 == 0 {{ 750 mm }} else {{ 350 mm }};
-        let row = i % 1000;
-        line to (y, 100 mm + row * 0.2 mm);
-        line to (y, 100 mm + (row + 1) * 0.2 mm);
-    }}
-}}
-goto z.start;
-move z time_optimal;
-"""
+    """The zigzag of `topp_paths STEP zigzag LEGS` as a pmo script (the samples bench's)."""
+    with open(os.path.join(ROOT, "runtime", "benches", "common", "zigzag.pmo.in")) as f:
+        return f.read().replace("{legs}", str(legs)).replace("{resolution}", resolution)
 
 
 def pmo_compile_seconds(source, repeats):
