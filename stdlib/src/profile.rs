@@ -110,7 +110,7 @@ struct Shaping {
     /// needs no retiming holds no 8 bytes a sample for it.
     scale: Vec<f64>,
     /// The last time-optimal solution's controllable set, for a local
-    /// re-solve (its x is the time law itself: [`Timing::nodes`]).
+    /// re-solve (its x is the time law itself: [`Timing::into_nodes`]).
     controllable: Vec<f64>,
 }
 

@@ -94,16 +94,11 @@ impl Timing {
         Ok(law)
     }
 
-    /// The node values x = λ̇² (unstretched), if the law is made of them.
-    pub fn nodes(&self) -> Option<&[f64]> {
-        match &self.speeds {
-            Speeds::Nodes(x) => Some(x),
-            Speeds::Intervals(_) => None,
-        }
-    }
-
-    /// Takes the node values back (for a re-solve), leaving an empty law.
+    /// Takes the node values back for a re-solve. Only a law never
+    /// stretched is re-solved: a stretch slows a whole move once local
+    /// retiming is over.
     pub fn into_nodes(self) -> Option<Vec<f64>> {
+        debug_assert_eq!(self.slowdown, 1.0, "a stretched law is not re-solved");
         match self.speeds {
             Speeds::Nodes(x) => Some(x),
             Speeds::Intervals(_) => None,

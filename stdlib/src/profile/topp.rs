@@ -219,10 +219,9 @@ impl Caps {
     }
 }
 
-/// The time-optimal rest-to-rest motion under the velocity bound `cap`
-/// and the joint
-/// acceleration limits, scaled per interval by `scale` (1 everywhere but
-/// where a retiming tightened them; empty: 1 everywhere).
+/// The time-optimal rest-to-rest motion under the velocity bound `cap` and
+/// the joint acceleration limits, scaled per interval by `scale` (1
+/// everywhere but where a retiming tightened them; empty: 1 everywhere).
 pub fn time_optimal(
     path: &JointPath,
     cap: &Caps,
