@@ -113,12 +113,11 @@ pub fn sample(path: &JointPath, timing: &Timing, period: f64) -> CycleSamples {
     let (q_low, q_high) = out.q.split_at_mut(half);
     let (l_low, l_high) = out.lambda.split_at_mut(half);
     let fill = |first, q, lambda| fill(path, timing, (duration, n), first, q, lambda);
-    std::thread::scope(|scope| {
-        if !q_high.is_empty() {
-            scope.spawn(|| fill(half, q_high, l_high));
-        }
+    if q_high.is_empty() {
         fill(0, q_low, l_low);
-    });
+    } else {
+        crate::halves::both(|| fill(0, q_low, l_low), || fill(half, q_high, l_high));
+    }
     out
 }
 

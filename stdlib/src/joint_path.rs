@@ -7,6 +7,7 @@
 
 use crate::error::Located;
 use crate::geometry::{Path, Point};
+use crate::halves;
 use crate::kinematics::KinematicsError;
 use crate::robot::{Choice, Robot, Workspace};
 
@@ -316,15 +317,10 @@ impl JointPath {
         let count = path.sample_count(robot.resolution).map_err(Located::from)?;
         let mut out = if count >= PARALLEL_SAMPLES && ignores_previous(robot) {
             let half = count / 2;
-            let (first, second) = std::thread::scope(|scope| {
-                let second = scope
-                    .spawn(|| solve_samples(robot, path, half..usize::MAX, start, count - half));
-                let first = solve_samples(robot, path, 0..half, start, count);
-                let second = second
-                    .join()
-                    .unwrap_or_else(|p| std::panic::resume_unwind(p));
-                (first, second)
-            });
+            let (first, second) = halves::both(
+                || solve_samples(robot, path, 0..half, start, count),
+                || solve_samples(robot, path, half..usize::MAX, start, count - half),
+            );
             // The first error along the path is the one to report.
             let mut out = first?;
             let second = second?;

@@ -11,6 +11,7 @@ pub mod dda;
 pub mod dynamics;
 pub mod error;
 pub mod geometry;
+pub mod halves;
 pub mod hold;
 pub mod joint_path;
 pub mod kinematics;

@@ -217,14 +217,10 @@ pub fn speed_bounds(
         return (0..bins).filter_map(stretch).collect();
     }
     let half = bins / 2;
-    let (mut low, high) = std::thread::scope(|scope| {
-        let high = scope.spawn(|| (half..bins).filter_map(stretch).collect::<Vec<_>>());
-        let low: Vec<_> = (0..half).filter_map(stretch).collect();
-        (
-            low,
-            high.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
-        )
-    });
+    let (mut low, high): (Vec<_>, Vec<_>) = crate::halves::both(
+        || (0..half).filter_map(stretch).collect(),
+        || (half..bins).filter_map(stretch).collect(),
+    );
     low.extend(high);
     low
 }

@@ -247,10 +247,10 @@ pub fn time_optimal(
             let (k_low, k_high) = t.controllable.split_at_mut(c + 1);
             let mut low = Window::new(0, x_low, 0, k_low);
             let mut high = Window::new(c, x_high, c + 1, k_high);
-            std::thread::scope(|scope| {
-                scope.spawn(|| solve(&mut high, c + 1..n, c..n));
-                solve(&mut low, 0..c, 0..c - 1);
-            });
+            crate::halves::both(
+                || solve(&mut low, 0..c, 0..c - 1),
+                || solve(&mut high, c + 1..n, c..n),
+            );
         }
         None => solve(&mut t.window(), 0..n, 0..n),
     }
