@@ -99,7 +99,12 @@ impl IntervalBounds {
 
     /// [`Self::collocated_node_bounds`] at node `i` alone.
     pub fn collocated_node_bound(path: &JointPath, limits: &MotionLimits, i: usize) -> f64 {
-        let d1 = path.tangent(i);
+        Self::velocity_bound(limits, &path.tangent(i))
+    }
+
+    /// The largest x = λ̇² at which no joint exceeds its velocity limit where
+    /// the joints' tangent is `d1`.
+    pub fn velocity_bound(limits: &MotionLimits, d1: &[f64; 3]) -> f64 {
         let v = (0..3)
             .map(|j| limits.vmax[j] / d1[j].abs())
             .fold(f64::INFINITY, f64::min);

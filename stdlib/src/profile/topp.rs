@@ -194,10 +194,8 @@ impl Caps {
                 if i == 0 || path.is_corner(i) {
                     return 0.0;
                 }
-                let v = (0..3)
-                    .map(|j| limits.vmax[j] / slope[j].abs())
-                    .fold(f64::INFINITY, f64::min);
-                v * v * lowered.get(i).copied().unwrap_or(1.0)
+                let bound = super::limits::IntervalBounds::velocity_bound(limits, slope);
+                bound * lowered.get(i).copied().unwrap_or(1.0)
             }
         }
     }
