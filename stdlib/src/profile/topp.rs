@@ -231,45 +231,93 @@ pub fn time_optimal(
         x: vec![0.0; n + 1],
         controllable: vec![0.0; n + 1],
     };
-    let solve = |w: &mut Window, backward: Range<usize>, forward: Range<usize>| {
-        w.backward(path, cap, limits, scale, backward, None);
-        w.forward(path, limits, scale, forward, None, None);
-    };
-    match middle_stop(path, n) {
-        // x = 0 at a stop whatever comes before or after it (its cap is
-        // zero), so the stretches on either side are solved apart, on two
-        // threads, each from or to rest there: the same numbers as one
-        // pass, in about half the time.
-        Some(c) => {
-            let (x_low, x_high) = t.x.split_at_mut(c);
-            let (k_low, k_high) = t.controllable.split_at_mut(c + 1);
-            let mut low = Window::new(0, x_low, 0, k_low);
-            let mut high = Window::new(c, x_high, c + 1, k_high);
-            crate::halves::both(
-                || solve(&mut low, 0..c, 0..c - 1),
-                || solve(&mut high, c + 1..n, c..n),
-            );
+    match split_node(path, n) {
+        Some(m) => t.solve_in_halves(path, cap, limits, scale, m),
+        None => {
+            let mut w = t.window();
+            w.backward(path, cap, limits, scale, 0..n, None);
+            w.forward(path, limits, scale, 0..n, None, None);
         }
-        None => solve(&mut t.window(), 0..n, 0..n),
     }
     t
 }
 
-/// Intervals from which a time-optimal solve is split at a stop between
-/// two threads.
+/// Intervals from which a time-optimal solve is split between two threads.
 const PARALLEL_INTERVALS: usize = 40_000;
 
-/// A corner of a long path between its second and third quarter, nearest
-/// its middle, if it has one.
-fn middle_stop(path: &JointPath, n: usize) -> Option<usize> {
+/// Where a long path's solve is split: the corner nearest its middle if one
+/// lies between its second and third quarter (the motion is at rest there
+/// whatever lies on either side, so each half's guess is exact), else its
+/// middle node.
+fn split_node(path: &JointPath, n: usize) -> Option<usize> {
     if n < PARALLEL_INTERVALS {
         return None;
     }
-    path.corners
+    let corner = path
+        .corners
         .iter()
         .copied()
         .filter(|&c| c > n / 4 && c < 3 * n / 4)
-        .min_by_key(|&c| c.abs_diff(n / 2))
+        .min_by_key(|&c| c.abs_diff(n / 2));
+    Some(corner.unwrap_or(n / 2))
+}
+
+impl TimeOptimal {
+    /// Solves on two threads, split at node `m`, with the same numbers as
+    /// one pass. The backward pass below `m` needs the controllable set at
+    /// `m`, which the pass above computes last; the forward pass above `m`
+    /// needs x at `m`, which the pass below computes last. So the half below
+    /// starts its backward pass from no bound at `m`, and the half above its
+    /// forward pass from the largest x that can be there (the controllable
+    /// set); once the other half is done, the guessed stretch is solved again
+    /// from the true value until it meets what it computed from the guess:
+    /// from equal values on, a pass computes the same numbers. They meet
+    /// wherever the bound that holds does not come from the neighbour (a
+    /// velocity cap, a tight curve), so that second solve is usually a few
+    /// intervals; at a corner the guesses are exact (rest) and it is one. At
+    /// worst it is the whole half again: the one-thread cost.
+    fn solve_in_halves(
+        &mut self,
+        path: &JointPath,
+        cap: &Caps,
+        limits: &MotionLimits,
+        scale: &[f64],
+        m: usize,
+    ) {
+        let n = path.intervals();
+        let at_rest = path.is_corner(m);
+        self.controllable[m] = if at_rest { 0.0 } else { f64::INFINITY };
+        self.halves(m, |low, high| {
+            crate::halves::both(
+                || low.backward(path, cap, limits, scale, 0..m, None),
+                || high.backward(path, cap, limits, scale, m + 1..n, None),
+            );
+        });
+        self.window()
+            .backward(path, cap, limits, scale, 0..m + 1, Some(m));
+        self.x[m] = self.controllable[m];
+        self.halves(m, |low, high| {
+            crate::halves::both(
+                || low.forward(path, limits, scale, 0..m - 1, None, None),
+                || high.forward(path, limits, scale, m..n, None, None),
+            );
+        });
+        self.window()
+            .forward(path, limits, scale, m - 1..n, Some(m), None);
+    }
+
+    /// The solution as two windows split at node `m`: below, x of nodes
+    /// `..m` and the controllable sets of `..=m`; above, x of `m..` and the
+    /// controllable sets of `m + 1..`. What each half reads at `m` is its
+    /// own: the guess it starts from.
+    fn halves(&mut self, m: usize, work: impl FnOnce(&mut Window<'_>, &mut Window<'_>)) {
+        let (x_low, x_high) = self.x.split_at_mut(m);
+        let (k_low, k_high) = self.controllable.split_at_mut(m + 1);
+        work(
+            &mut Window::new(0, x_low, 0, k_low),
+            &mut Window::new(m, x_high, m + 1, k_high),
+        );
+    }
 }
 
 /// The x and controllable sets of the nodes a pass works on: x of nodes
@@ -561,20 +609,58 @@ mod tests {
         }
         let jp = JointPath::sample(&robot, &b.build().unwrap(), &robot.home).unwrap();
         let n = jp.intervals();
-        assert!(middle_stop(&jp, n).is_some(), "{n} intervals");
-        let cap = Caps::VelocityLimits {
-            lowered: Vec::new(),
-        };
-        let split = time_optimal(&jp, &cap, &robot.limits, &[]);
+        assert!(jp.is_corner(split_node(&jp, n).unwrap()), "{n} intervals");
+        let split = time_optimal(&jp, &VELOCITY_CAPS, &robot.limits, &[]);
+        assert_eq!(split, in_one_pass(&jp, &robot.limits));
+        assert!(split.x.iter().filter(|&&x| x > 0.0).count() > n / 2);
+    }
+
+    const VELOCITY_CAPS: Caps = Caps::VelocityLimits {
+        lowered: Vec::new(),
+    };
+
+    /// The solve on one thread, backward then forward over the whole path.
+    fn in_one_pass(jp: &JointPath, limits: &MotionLimits) -> TimeOptimal {
+        let n = jp.intervals();
         let mut one = TimeOptimal {
             x: vec![0.0; n + 1],
             controllable: vec![0.0; n + 1],
         };
         let mut w = one.window();
-        w.backward(&jp, &cap, &robot.limits, &[], 0..n, None);
-        w.forward(&jp, &robot.limits, &[], 0..n, None, None);
-        assert_eq!(split, one);
-        assert!(split.x.iter().filter(|&&x| x > 0.0).count() > n / 2);
+        w.backward(jp, &VELOCITY_CAPS, limits, &[], 0..n, None);
+        w.forward(jp, limits, &[], 0..n, None, None);
+        one
+    }
+
+    /// A long path with no corner near its middle is split there all the
+    /// same, each half starting from a guess at the split: the same numbers
+    /// as one pass, with the split where the motion cruises at its velocity
+    /// limit, where it slows for a bend, and on the bend's blend arc.
+    #[test]
+    fn a_solve_split_between_corners_is_the_solve_in_one_pass() {
+        let mm = crate::reference::planar_mm;
+        // (where the first line ends, the second's length): the middle of
+        // the path lies 100 mm before the bend, 5 mm before it, on its arc.
+        for (bend, rise) in [(650.0, 100.0), (460.0, 100.0), (450.0, 100.0)] {
+            let mut b = crate::geometry::PathBuilder::new(mm(350.0, 100.0));
+            b.line_to(mm(bend, 100.0)).unwrap();
+            b.line_to(mm(bend, 100.0 + rise)).unwrap();
+            let blended = crate::geometry::blend(&b.build().unwrap(), 1e-3).unwrap();
+            let robot = Robot {
+                limits: MotionLimits {
+                    vmax: [0.5; 3],
+                    amax: [Some(1.0); 3],
+                },
+                resolution: blended.path.length() / 45_000.0,
+                ..paper_robot()
+            };
+            let jp = JointPath::sample(&robot, &blended.path, &robot.home).unwrap();
+            let n = jp.intervals();
+            assert!(jp.corners.is_empty());
+            assert_eq!(split_node(&jp, n), Some(n / 2));
+            let split = time_optimal(&jp, &VELOCITY_CAPS, &robot.limits, &[]);
+            assert_eq!(split, in_one_pass(&jp, &robot.limits), "bend at {bend} mm");
+        }
     }
 
     /// What a re-solve overwrote puts the solution back bit for bit: the
