@@ -95,9 +95,18 @@ const MAX_SAMPLE_ANGLE: f64 = 0.005;
 /// The finest arc sampling, as a fraction of the resolution: the angle rule
 /// alone samples a corner blend's 3 mm arc every 16 µm, 200 samples for a
 /// few milliseconds of motion, and made compiling a blended 10⁵-point
-/// sawtooth 7.4× as costly as with exact stops (2.0× at a quarter step).
-/// Arcs of 25 mm radius and more at the default 0.5 mm are not affected.
-const MIN_ARC_STEP: f64 = 0.25;
+/// sawtooth 7.4× as costly as with exact stops. Arcs of 35 mm radius and
+/// more at the default 0.5 mm are not affected. 0.35, not coarser: the
+/// blended seam's 28 mm arcs then keep within 0.16 % of toppra on a fine
+/// grid (0.23 % at a half, over issue 12's 0.2 %).
+const MIN_ARC_STEP: f64 = 0.35;
+
+/// The most an arc turns between samples however small it is: below a
+/// radius of a few millimetres the floor above would leave a tight blend
+/// (the 0.3 mm arcs where a raster steps to its next row) four samples for
+/// 120°, and the planner's grid error there broke the limits at the DDA
+/// instants (13 rounds of retiming on the blended sawtooth) or cost time.
+const COARSEST_ARC_ANGLE: f64 = 0.1;
 
 /// Number of equal intervals for a segment at resolution `step`, as f64 so
 /// that absurd counts are caught before any conversion. At least two: a
@@ -107,7 +116,10 @@ const MIN_ARC_STEP: f64 = 0.25;
 /// there").
 fn segment_intervals(seg: &Segment, step: f64) -> f64 {
     let step = match seg {
-        Segment::Arc { radius, .. } => step.min(radius * MAX_SAMPLE_ANGLE).max(step * MIN_ARC_STEP),
+        Segment::Arc { radius, .. } => {
+            let floor = (step * MIN_ARC_STEP).min(radius * COARSEST_ARC_ANGLE);
+            step.min(radius * MAX_SAMPLE_ANGLE).max(floor)
+        }
         Segment::Line { .. } => step,
     };
     intervals(seg.length(), step).max(2.0)
