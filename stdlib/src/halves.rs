@@ -7,17 +7,27 @@
 //! one after the other, rather than the compile failing.
 
 use std::sync::Mutex;
+use std::thread::Builder;
 
 /// Runs `second` on a thread of its own while `first` runs on this one, and
 /// returns (`first`'s result, `second`'s). Where no thread can be started,
 /// runs `second` here after `first`. A panic in `second` goes on here.
 pub fn both<A, B: Send>(first: impl FnOnce() -> A, second: impl FnOnce() -> B + Send) -> (A, B) {
+    both_on(Builder::new(), first, second)
+}
+
+/// [`both`], with `second`'s thread made by `builder`.
+fn both_on<A, B: Send>(
+    builder: Builder,
+    first: impl FnOnce() -> A,
+    second: impl FnOnce() -> B + Send,
+) -> (A, B) {
     // `spawn_scoped` consumes the closure even when it fails: it takes it
     // from this slot instead, so a refused thread leaves it here to run.
     let slot = Mutex::new(Some(second));
     let take = || slot.lock().unwrap_or_else(|e| e.into_inner()).take();
     std::thread::scope(|scope| {
-        let spawned = std::thread::Builder::new().spawn_scoped(scope, || take().map(|f| f()));
+        let spawned = builder.spawn_scoped(scope, || take().map(|f| f()));
         let a = first();
         let b = match spawned {
             Ok(handle) => handle
@@ -42,6 +52,33 @@ mod tests {
         let (low, high) = data.split_at(500);
         let (a, b) = both(|| low.iter().sum::<u64>(), || high.iter().sum::<u64>());
         assert_eq!((a, b), (124_750, 374_750));
+    }
+
+    /// A thread the system refuses (here: a stack larger than the address
+    /// space, refused as a process limit would be, even for root) leaves
+    /// both halves to this thread, in order, instead of failing.
+    #[test]
+    fn a_refused_thread_leaves_both_halves_here() {
+        let refused = Builder::new().stack_size(1 << 62);
+        assert!(
+            std::thread::scope(|s| refused.spawn_scoped(s, || ()).is_err()),
+            "the system gave a thread a 4 EiB stack"
+        );
+        let here = std::thread::current().id();
+        let order = Mutex::new(Vec::new());
+        let (a, b) = both_on(
+            Builder::new().stack_size(1 << 62),
+            || {
+                order.lock().unwrap().push("first");
+                std::thread::current().id()
+            },
+            || {
+                order.lock().unwrap().push("second");
+                std::thread::current().id()
+            },
+        );
+        assert_eq!((a, b), (here, here));
+        assert_eq!(*order.lock().unwrap(), ["first", "second"]);
     }
 
     #[test]
