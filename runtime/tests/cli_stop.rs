@@ -16,7 +16,7 @@ robot puma560 {
 path out { from (150 mm, 350 mm); line to (450 mm, 350 mm); }
 path back { from (450 mm, 350 mm); line to (150 mm, 350 mm); }
 goto out.start;
-for i in 0..10 {
+for i in 0..30 {
     move out speed 10 mm/s;
     move back speed 10 mm/s;
 }
@@ -32,21 +32,22 @@ fn sigint_holds_the_motion_and_reports_where_it_stopped() {
         .args(["run", "--no-plots", "--json"])
         .arg(&script)
         .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    // Well inside the slow moves (10 minutes of motion, seconds to simulate).
-    std::thread::sleep(Duration::from_millis(700));
+    // Once `pmo` catches SIGINT, which it starts to just before executing,
+    // and a little more: well inside the slow moves (30 minutes of motion,
+    // 2 s to simulate in a release build). A fixed wait from the start
+    // landed before execution in a debug build, whose compile is slower,
+    // or after the end of the run in a release one.
+    wait_until_it_catches_sigint(child.id());
+    std::thread::sleep(Duration::from_millis(100));
     // SAFETY: sending SIGINT to the child we spawned.
     unsafe {
         libc::kill(child.id() as i32, libc::SIGINT);
     }
     let started = Instant::now();
-    let status = child.wait().unwrap();
-    assert!(
-        started.elapsed() < Duration::from_secs(30),
-        "the hold did not end the run"
-    );
+    // Read before waiting: the report of 60 moves is more than a pipe holds.
     let mut out = String::new();
     child
         .stdout
@@ -54,6 +55,11 @@ fn sigint_holds_the_motion_and_reports_where_it_stopped() {
         .unwrap()
         .read_to_string(&mut out)
         .unwrap();
+    let status = child.wait().unwrap();
+    assert!(
+        started.elapsed() < Duration::from_secs(30),
+        "the hold did not end the run"
+    );
     let json: serde_json::Value =
         serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"));
     let execution = &json["execution"];
@@ -70,4 +76,25 @@ fn sigint_holds_the_motion_and_reports_where_it_stopped() {
     assert_eq!(execution["card_left_safe"], true);
     // Held is not completed: exit 3, as for a fault.
     assert_eq!(status.code(), Some(3));
+}
+
+/// Waits until process `pid` has a handler for SIGINT (Linux: bit 2 of the
+/// `SigCgt` mask in its /proc status).
+fn wait_until_it_catches_sigint(pid: u32) {
+    let started = Instant::now();
+    loop {
+        let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap_or_default();
+        let caught = status
+            .lines()
+            .find_map(|l| l.strip_prefix("SigCgt:"))
+            .and_then(|mask| u64::from_str_radix(mask.trim(), 16).ok());
+        if caught.is_some_and(|mask| mask & (1 << (libc::SIGINT - 1)) != 0) {
+            return;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(120),
+            "pmo never started to execute"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
 }
