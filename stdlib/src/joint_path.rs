@@ -10,6 +10,7 @@ use crate::geometry::{Path, Point};
 use crate::halves;
 use crate::kinematics::KinematicsError;
 use crate::robot::{Choice, Robot, Workspace};
+use std::ops::Range;
 
 /// (dθ/dλ, d²θ/dλ²) of the three joints at a sample.
 pub type Derivatives = ([f64; 3], [f64; 3]);
@@ -186,7 +187,7 @@ impl JointPath {
         if i >= 2 && i + 2 <= last && self.segment[i - 2] == s && self.segment[i + 1] == s {
             let l = &self.lambda;
             let h = (l[i + 2] - l[i - 2]) / 4.0;
-            if (i - 2..i + 2).all(|t| (l[t + 1] - l[t] - h).abs() <= 1e-9 * h) {
+            if equally_spaced(l, i - 2..i + 2, h) {
                 let (q, scale) = (&self.q, 1.0 / (12.0 * h));
                 let mut slope = [0.0; 3];
                 for (j, d) in slope.iter_mut().enumerate() {
@@ -211,7 +212,7 @@ impl JointPath {
         let (l, q) = (&self.lambda, &self.q);
         let h = (l[b] - l[a]) / (b - a).max(1) as f64;
         let mut slope = [0.0; 3];
-        if b > a && (a..b).all(|t| (l[t + 1] - l[t] - h).abs() <= 1e-9 * h) {
+        if b > a && equally_spaced(l, a..b, h) {
             let (rows, denominator) = &SLOPE_STENCILS[b - a - 1];
             // Differences from θ_i: the weights sum to zero, so a joint
             // that does not move gets exactly zero, not rounding noise.
@@ -348,6 +349,19 @@ impl JointPath {
     }
 }
 
+/// Whether the intervals after samples `intervals` are all `h` long, to
+/// rounding: within 1e-9 of h, and of what rounding the arc lengths
+/// themselves carries. A sample's λ is exact to about its last digit, which
+/// beyond about 1 km of path is more than 1e-9 of a 0.5 mm step: a 5 km
+/// zigzag (10⁷ samples) sent a tenth of its tangents to the general
+/// weights, three times dearer, and a 50 km one would have sent all.
+fn equally_spaced(lambda: &[f64], intervals: Range<usize>, h: f64) -> bool {
+    let rounding = 8.0 * f64::EPSILON * lambda[intervals.end];
+    intervals
+        .map(|t| lambda[t + 1] - lambda[t] - h)
+        .all(|d| d.abs() <= 1e-9 * h + rounding)
+}
+
 /// [`JointPath::interval_ends`] for a pass over the intervals in order, up
 /// or down: a node's tangent on a segment is computed once for the two
 /// intervals of that segment that share it. The planners' passes spent a
@@ -469,6 +483,28 @@ mod tests {
     use super::*;
     use crate::geometry::PathBuilder;
     use crate::reference::{paper_robot, planar_mm};
+
+    /// 5 km along a path, samples 0.5 mm apart as the geometry makes them
+    /// (segment start plus j steps) are equally spaced, though λ's rounding
+    /// there is more than 1e-9 of the step; a sample 1 nm off is not.
+    #[test]
+    fn equal_spacing_allows_for_the_rounding_of_long_arc_lengths() {
+        let (base, h) = (4_999.123_457, 0.5e-3 / 1.000_000_3);
+        let lambda: Vec<f64> = (0..2000).map(|j| base + j as f64 * h).collect();
+        let windows = || (0..lambda.len() - 4).map(|a| a..a + 4);
+        let off = |w: Range<usize>| {
+            w.map(|t| (lambda[t + 1] - lambda[t] - h).abs())
+                .fold(0.0, f64::max)
+        };
+        assert!(
+            windows().any(|w| off(w) > 1e-9 * h),
+            "this λ rounds by less than 1e-9 of the step"
+        );
+        assert!(windows().all(|w| equally_spaced(&lambda, w, h)));
+        let mut moved = lambda.clone();
+        moved[1002] += 1e-9;
+        assert!(!equally_spaced(&moved, 1000..1004, h));
+    }
 
     /// Three legs of 400 mm in reach, then a line to `end_y` mm.
     fn raster_then(end_y: f64) -> Path {
