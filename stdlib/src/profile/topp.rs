@@ -510,13 +510,16 @@ mod tests {
     use crate::reference::{fig3_path, paper_robot};
     use crate::robot::{MotionLimits, Robot};
 
+    /// The joints' limits of these tests: 0.5 rad/s and 1 rad/s².
+    const AT_THE_LIMITS: MotionLimits = MotionLimits {
+        vmax: [0.5; 3],
+        amax: [Some(1.0); 3],
+    };
+
     /// fig3 sampled at 0.5 rad/s and 1 rad/s², with its caps and stops.
     fn fig3_at_the_limits() -> (JointPath, MotionLimits, Caps) {
         let robot = Robot {
-            limits: MotionLimits {
-                vmax: [0.5; 3],
-                amax: [Some(1.0); 3],
-            },
+            limits: AT_THE_LIMITS,
             ..paper_robot()
         };
         let jp = JointPath::sample(&robot, &fig3_path().unwrap(), &robot.home).unwrap();
@@ -594,10 +597,7 @@ mod tests {
     #[test]
     fn a_solve_split_at_a_stop_is_the_solve_in_one_pass() {
         let robot = Robot {
-            limits: MotionLimits {
-                vmax: [0.5; 3],
-                amax: [Some(1.0); 3],
-            },
+            limits: AT_THE_LIMITS,
             resolution: 0.05e-3,
             ..paper_robot()
         };
@@ -647,10 +647,7 @@ mod tests {
             b.line_to(mm(bend, 100.0 + rise)).unwrap();
             let blended = crate::geometry::blend(&b.build().unwrap(), 1e-3).unwrap();
             let robot = Robot {
-                limits: MotionLimits {
-                    vmax: [0.5; 3],
-                    amax: [Some(1.0); 3],
-                },
+                limits: AT_THE_LIMITS,
                 resolution: blended.path.length() / 45_000.0,
                 ..paper_robot()
             };
