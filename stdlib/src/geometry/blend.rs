@@ -121,10 +121,10 @@ pub fn blend(path: &Path, tolerance: f64) -> Result<Blended, GeometryError> {
         // at the tolerance (and the lines within it).
         let for_lines = within(tolerance) * (1.0 - 1e-9) / (0.25 * corner.angle).tan();
         match fit(a, b, half.min(for_lines), tolerance) {
-            Some(d) => {
-                cut[k - 1].1 = d;
-                cut[k].0 = d;
-                blended.push(k);
+            Some(fitted) => {
+                cut[k - 1].1 = fitted.d;
+                cut[k].0 = fitted.d;
+                blended.push((k, fitted));
             }
             None => stopped.push(stop(corner.lambda, corner.angle, StopReason::TooSharp)),
         }
@@ -141,14 +141,21 @@ pub fn blend(path: &Path, tolerance: f64) -> Result<Blended, GeometryError> {
     let mut out = Vec::with_capacity(n + 2 * blended.len());
     let mut origins = Vec::with_capacity(out.capacity());
     let mut max_deviation: f64 = 0.0;
-    let mut next_blend = blended.iter().peekable();
+    let blends = blended.len();
+    let mut next_blend = blended.into_iter().peekable();
     for k in 0..n {
-        if next_blend.peek() == Some(&&k) {
-            next_blend.next();
+        if let Some((_, fitted)) = next_blend.next_if(|(corner, _)| *corner == k) {
             let (a, b) = (&segs[k - 1], &segs[k]);
-            let arcs = biarc(a, b, lens[k - 1] - cut[k - 1].1, cut[k].0)
-                .ok_or(GeometryError::BadTolerance { tolerance })?;
-            max_deviation = max_deviation.max(deviation(&arcs, a, b));
+            // The fit's own biarc, unless the cuts were rounded to meet.
+            let (arcs, dev) = if (cut[k - 1].1, cut[k].0) == (fitted.d, fitted.d) {
+                (fitted.arcs, fitted.deviation)
+            } else {
+                let arcs = biarc(a, b, lens[k - 1] - cut[k - 1].1, cut[k].0)
+                    .ok_or(GeometryError::BadTolerance { tolerance })?;
+                let dev = deviation(&arcs, a, b);
+                (arcs, dev)
+            };
+            max_deviation = max_deviation.max(dev);
             out.extend(arcs);
             origins.extend([k - 1, k]);
         }
@@ -163,7 +170,7 @@ pub fn blend(path: &Path, tolerance: f64) -> Result<Blended, GeometryError> {
     }
     let report = BlendReport {
         tolerance,
-        blended: blended.len(),
+        blended: blends,
         stopped,
         max_deviation,
         programmed: programmed_points(path),
@@ -183,10 +190,21 @@ fn stop(lambda: f64, angle: f64, reason: StopReason) -> StoppedCorner {
     }
 }
 
+/// A corner's blend as [`fit`] found it: kept, so that the output reuses
+/// the biarc rather than computing it a second time (a ninth of the cost of
+/// blending the 10⁵-point sawtooth).
+struct Fitted {
+    /// The cut on both sides of the corner.
+    d: f64,
+    arcs: [Segment; 2],
+    /// [`deviation`] of `arcs`.
+    deviation: f64,
+}
+
 /// The largest cut d ≤ `start` whose blend of the corner between `a` and
 /// `b` keeps within `tolerance` (with a margin for the later rounding of
 /// cuts to each other), or `None` below [`MIN_BLEND`].
-fn fit(a: &Segment, b: &Segment, start: f64, tolerance: f64) -> Option<f64> {
+fn fit(a: &Segment, b: &Segment, start: f64, tolerance: f64) -> Option<Fitted> {
     let within = within(tolerance);
     let mut d = start;
     while d >= MIN_BLEND {
@@ -201,7 +219,11 @@ fn fit(a: &Segment, b: &Segment, start: f64, tolerance: f64) -> Option<f64> {
             }
             let dev = deviation(&arcs, a, b);
             if dev <= within {
-                return Some(d);
+                return Some(Fitted {
+                    d,
+                    arcs,
+                    deviation: dev,
+                });
             }
             // Deviation grows about linearly with d: aim just inside.
             d *= (0.9999 * within / dev).clamp(0.1, 0.99);
