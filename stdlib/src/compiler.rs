@@ -75,14 +75,13 @@ pub struct MotionCompiler {
 }
 
 /// A move, planned and sampled, not yet appended.
-struct Sampled {
+struct Sampled<'p> {
     kind: ProfileKind,
     planned_duration: f64,
     samples: CycleSamples,
-    on_path: bool,
+    /// The path of a path move, which names where a cycle fails.
+    on_path: Option<OnPath<'p>>,
     switches: Vec<DominanceSwitch>,
-    /// (segment, λ) of each cycle for error locations, path moves only.
-    locate: Option<Vec<usize>>,
     /// Where a cruise's transients end and begin (λ, metres).
     cruise_transients: Option<(f64, f64)>,
     energy: Option<f64>,
@@ -183,20 +182,18 @@ impl MotionCompiler {
             ));
         }
         let tolerance = blend.unwrap_or(self.robot.blend);
-        let blended = if tolerance == 0.0 {
-            None
+        let (blended, origins, report) = if tolerance == 0.0 {
+            (None, None, None)
         } else {
-            Some(geometry::blend(path, tolerance).map_err(|e| Located::at(e, 0, 0.0))?)
+            let b = geometry::blend(path, tolerance).map_err(|e| Located::at(e, 0, 0.0))?;
+            (Some(b.path), Some(b.origins), Some(b.report))
         };
-        let (path, origins) = match &blended {
-            Some(b) => (&b.path, Some(&b.origins)),
-            None => (path, None),
-        };
-        // Errors and cycle locations name the segment the user wrote.
-        let programmed = |segment: usize| origins.map_or(segment, |o| o[segment.min(o.len() - 1)]);
+        let path = blended.as_ref().unwrap_or(path);
+        let origins = origins.as_ref();
+        let on_path = OnPath { path, origins };
         let relocate = |mut e: Located| {
             if let Some(at) = e.at.as_mut() {
-                at.segment = programmed(at.segment);
+                at.segment = on_path.programmed(at.segment);
             }
             e
         };
@@ -216,22 +213,16 @@ impl MotionCompiler {
         let speed_bounds = std::mem::take(&mut planned.speed_bounds);
         let (cruise_transients, energy) = (planned.transients, planned.energy);
         drop((joints, planned));
-        let locate = samples
-            .lambda
-            .iter()
-            .map(|&l| programmed(path.locate(l).0))
-            .collect();
         let sampled = Sampled {
             kind,
             planned_duration,
             samples,
-            on_path: true,
+            on_path: Some(on_path),
             switches,
-            locate: Some(locate),
             cruise_transients,
             energy,
             speed_bounds,
-            blend: blended.map(|b| b.report),
+            blend: report,
         };
         self.append(sampled)
     }
@@ -298,9 +289,8 @@ impl MotionCompiler {
             kind: ProfileKind::Goto,
             planned_duration: planned.timing.duration(),
             samples,
-            on_path: false,
+            on_path: None,
             switches: Vec::new(),
-            locate: None,
             cruise_transients: None,
             energy: None,
             speed_bounds: Vec::new(),
@@ -389,7 +379,7 @@ impl MotionCompiler {
         .into())
     }
 
-    fn append(&mut self, m: Sampled) -> Result<&MoveRecord, Located> {
+    fn append(&mut self, m: Sampled<'_>) -> Result<&MoveRecord, Located> {
         let start_cycle = self.program.cycles();
         let mut encoder = self.encoder.clone();
         encoder.check_mapped(&self.q, &m.samples.q)?;
@@ -397,8 +387,11 @@ impl MotionCompiler {
         let mut pulses = Vec::with_capacity(m.samples.q.len());
         for (j, q) in m.samples.q.iter().enumerate() {
             let cycle = start_cycle + j as u64 + 1;
-            let p = encoder.next(q, cycle).map_err(|e| match &m.locate {
-                Some(seg) => Located::at(e, seg[j], m.samples.lambda[j]),
+            let p = encoder.next(q, cycle).map_err(|e| match &m.on_path {
+                Some(on) => {
+                    let lambda = m.samples.lambda[j];
+                    Located::at(e, on.segment_at(lambda), lambda)
+                }
                 None => Located::from(e),
             })?;
             pulses.push(p);
@@ -435,7 +428,7 @@ impl MotionCompiler {
             self.program.trajectory.push(TrajectorySample {
                 t: t0 + (j + 1) as f64 * period,
                 q: m.samples.q[j],
-                lambda: m.on_path.then(|| m.samples.lambda[j]),
+                lambda: m.on_path.is_some().then(|| m.samples.lambda[j]),
             });
         }
         if let Some(last) = m.samples.q.last() {
@@ -460,6 +453,29 @@ impl MotionCompiler {
             cut_short: false,
         });
         Ok(self.program.moves.last().expect("just pushed"))
+    }
+}
+
+/// The path a move runs on, and for a blended one the programmed segment
+/// each of its segments replaces part of: errors name the segment the user
+/// wrote. A failing cycle is located only when it fails, not every cycle in
+/// advance (a search per cycle was 3 % of compiling a 10⁶-cycle raster).
+#[derive(Clone, Copy)]
+struct OnPath<'p> {
+    path: &'p Path,
+    origins: Option<&'p Vec<usize>>,
+}
+
+impl OnPath<'_> {
+    /// The programmed segment of the path's segment `segment`.
+    fn programmed(&self, segment: usize) -> usize {
+        self.origins
+            .map_or(segment, |o| o[segment.min(o.len() - 1)])
+    }
+
+    /// The programmed segment holding λ.
+    fn segment_at(&self, lambda: f64) -> usize {
+        self.programmed(self.path.locate(lambda).0)
     }
 }
 

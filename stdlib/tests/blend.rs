@@ -191,3 +191,49 @@ fn a_welding_seam_blended_at_1_mm_does_not_stop_at_its_joints() {
     );
     assert!(blended < 0.5 * exact, "{blended} vs {exact}");
 }
+
+/// A path speed of 0.01 m/s, and 10 m/s on the last 300 mm of the path
+/// (within 100 rad/s there, over the card's pulses per cycle).
+struct FastAtTheEnd(f64);
+
+impl pmo_stdlib::profile::SpeedLaw for FastAtTheEnd {
+    fn speed_at(&mut self, lambda: f64) -> Result<f64, String> {
+        Ok(if lambda < self.0 - 0.3 { 0.01 } else { 10.0 })
+    }
+}
+
+/// A cycle the card cannot take is located on the segment the user wrote,
+/// not on the blended path's own (where each corner adds two arcs).
+#[test]
+fn a_cycle_over_the_card_on_a_blended_path_names_the_programmed_segment() {
+    let path = polyline(&[
+        planar_mm(300.0, 300.0),
+        planar_mm(350.0, 300.0),
+        planar_mm(350.0, 350.0),
+        planar_mm(400.0, 350.0),
+        planar_mm(750.0, 350.0),
+    ])
+    .unwrap();
+    let mut robot = Robot {
+        limits: MotionLimits {
+            vmax: [100.0; 3],
+            amax: [None; 3],
+        },
+        ..paper_robot()
+    };
+    // Already at the start: the move itself is the first motion.
+    robot.home = pmo_stdlib::joint_path::solve(&robot, &path.start(), &robot.home).unwrap();
+    let mut c = MotionCompiler::new(robot, paper_card()).unwrap();
+    let mut law = FastAtTheEnd(path.length());
+    let profile = Profile::Speed {
+        law: &mut law,
+        clamp: false,
+    };
+    let Err(e) = c.move_path_with(&path, profile, Some(1e-3)) else {
+        panic!("the card cannot take 10 m/s");
+    };
+    assert!(e.to_string().contains("pulses in DDA cycle"), "{e}");
+    let at = e.at.expect("located");
+    assert_eq!(at.segment, 3, "{e}");
+    assert!(at.lambda >= path.length() - 0.3, "{}", at.lambda);
+}
