@@ -233,11 +233,7 @@ pub fn time_optimal(
     };
     match split_node(path, n) {
         Some(m) => t.solve_in_halves(path, cap, limits, scale, m),
-        None => {
-            let mut w = t.window();
-            w.backward(path, cap, limits, scale, 0..n, None);
-            w.forward(path, limits, scale, 0..n, None, None);
-        }
+        None => t.solve_in_one_pass(path, cap, limits, scale),
     }
     t
 }
@@ -263,6 +259,21 @@ fn split_node(path: &JointPath, n: usize) -> Option<usize> {
 }
 
 impl TimeOptimal {
+    /// Solves on this thread: the backward pass over the whole path, then
+    /// the forward pass.
+    fn solve_in_one_pass(
+        &mut self,
+        path: &JointPath,
+        cap: &Caps,
+        limits: &MotionLimits,
+        scale: &[f64],
+    ) {
+        let n = path.intervals();
+        let mut w = self.window();
+        w.backward(path, cap, limits, scale, 0..n, None);
+        w.forward(path, limits, scale, 0..n, None, None);
+    }
+
     /// Solves on two threads, split at node `m`, with the same numbers as
     /// one pass. The backward pass below `m` needs the controllable set at
     /// `m`, which the pass above computes last; the forward pass above `m`
@@ -626,9 +637,7 @@ mod tests {
             x: vec![0.0; n + 1],
             controllable: vec![0.0; n + 1],
         };
-        let mut w = one.window();
-        w.backward(jp, &VELOCITY_CAPS, limits, &[], 0..n, None);
-        w.forward(jp, limits, &[], 0..n, None, None);
+        one.solve_in_one_pass(jp, &VELOCITY_CAPS, limits, &[]);
         one
     }
 
