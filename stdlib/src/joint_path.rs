@@ -316,26 +316,31 @@ impl JointPath {
     /// compile (issue 14's throughput).
     pub fn sample(robot: &Robot, path: &Path, start: &[f64; 3]) -> Result<JointPath, Located> {
         let count = path.sample_count(robot.resolution).map_err(Located::from)?;
-        let mut out = if count >= PARALLEL_SAMPLES && ignores_previous(robot) {
+        let mut out = JointPath::zeroed(count);
+        let solved = if count >= PARALLEL_SAMPLES && ignores_previous(robot) {
             let half = count / 2;
+            let (low, high) = out.rows(half);
             let (first, second) = halves::both(
-                || solve_samples(robot, path, 0..half, start, count),
-                || solve_samples(robot, path, half..usize::MAX, start, count - half),
+                || solve_samples(robot, path, 0..half, start, low),
+                || solve_samples(robot, path, half..usize::MAX, start, high),
             );
             // The first error along the path is the one to report.
-            let mut out = first?;
+            let first = first?;
             let second = second?;
-            if let (Some(a), Some(&b)) = (out.q.last(), second.q.first()) {
-                let (segment, lambda) = (second.segment[0] as usize, second.lambda[0]);
-                check_continuity(a, &b).map_err(|e| Located::at(e, segment, lambda))?;
+            if first < half {
+                first
+            } else {
+                if second > 0 {
+                    let (segment, lambda) = (out.segment[half] as usize, out.lambda[half]);
+                    check_continuity(&out.q[half - 1], &out.q[half])
+                        .map_err(|e| Located::at(e, segment, lambda))?;
+                }
+                half + second
             }
-            out.lambda.extend_from_slice(&second.lambda);
-            out.q.extend_from_slice(&second.q);
-            out.segment.extend_from_slice(&second.segment);
-            out
         } else {
-            solve_samples(robot, path, 0..usize::MAX, start, count)?
+            solve_samples(robot, path, 0..usize::MAX, start, out.rows(0).1)?
         };
+        out.truncate(solved);
         // Segment boundaries are samples exactly, so a corner's λ is found as is.
         for corner in path.corners() {
             if let Ok(i) = out.lambda.binary_search_by(|l| l.total_cmp(&corner.lambda)) {
@@ -399,38 +404,85 @@ impl<'a> IntervalEnds<'a> {
 /// thread: below, starting it costs more than it saves.
 const PARALLEL_SAMPLES: usize = 20_000;
 
-/// The joint path of `path`'s samples `range` (by index, in order), with
-/// room for `capacity` samples: each sample's inverse kinematics, the
-/// configuration chosen from the sample before (the first from `start`),
-/// and the joints checked for jumps between them.
+/// The rows of a joint path being filled: λ, θ and segment of consecutive
+/// samples.
+struct Rows<'a> {
+    lambda: &'a mut [f64],
+    q: &'a mut [[f64; 3]],
+    segment: &'a mut [u32],
+}
+
+impl JointPath {
+    /// Room for `count` samples, all zero. Zeroed memory comes from the
+    /// system untouched, so each page is first written by the thread that
+    /// fills it, once: the second half solved into vectors of its own and
+    /// copied after the first was 18 MB written twice, serially, on a
+    /// 10⁶-sample move.
+    fn zeroed(count: usize) -> JointPath {
+        JointPath {
+            lambda: vec![0.0; count],
+            q: vec![[0.0; 3]; count],
+            segment: vec![0; count],
+            corners: Vec::new(),
+        }
+    }
+
+    /// The rows before sample `at` and those from it on.
+    fn rows(&mut self, at: usize) -> (Rows<'_>, Rows<'_>) {
+        let (l0, l1) = self.lambda.split_at_mut(at);
+        let (q0, q1) = self.q.split_at_mut(at);
+        let (s0, s1) = self.segment.split_at_mut(at);
+        (
+            Rows {
+                lambda: l0,
+                q: q0,
+                segment: s0,
+            },
+            Rows {
+                lambda: l1,
+                q: q1,
+                segment: s1,
+            },
+        )
+    }
+
+    /// Keeps the first `count` samples (the geometry can give fewer than it
+    /// counted: [`Path::sample_count`] is an upper bound).
+    fn truncate(&mut self, count: usize) {
+        self.lambda.truncate(count);
+        self.q.truncate(count);
+        self.segment.truncate(count);
+    }
+}
+
+/// Solves `path`'s samples `range` (by index, in order) into `rows`, which
+/// has room for all of them, and returns how many there were: each sample's
+/// inverse kinematics, the configuration chosen from the sample before (the
+/// first from `start`), and the joints checked for jumps between them.
 fn solve_samples(
     robot: &Robot,
     path: &Path,
     range: std::ops::Range<usize>,
     start: &[f64; 3],
-    capacity: usize,
-) -> Result<JointPath, Located> {
-    let mut out = JointPath {
-        lambda: Vec::with_capacity(capacity),
-        q: Vec::with_capacity(capacity),
-        segment: Vec::with_capacity(capacity),
-        corners: Vec::new(),
-    };
+    rows: Rows<'_>,
+) -> Result<usize, Located> {
+    let mut n = 0;
     let mut previous = *start;
     path.for_each_point_in(robot.resolution, range, |lambda, point, segment| {
         let located = |e| Located::at(e, segment, lambda);
         let q = solve(robot, &point, &previous).map_err(located)?;
-        if !out.q.is_empty() {
+        if n > 0 {
             check_continuity(&previous, &q).map_err(located)?;
         }
-        out.lambda.push(lambda);
-        out.q.push(q);
-        out.segment
-            .push(u32::try_from(segment).expect("fewer segments than samples"));
+        // In bounds: the rows hold every sample the geometry counted.
+        rows.lambda[n] = lambda;
+        rows.q[n] = q;
+        rows.segment[n] = u32::try_from(segment).expect("fewer segments than samples");
+        n += 1;
         previous = q;
         Ok::<(), Located>(())
     })?;
-    Ok(out)
+    Ok(n)
 }
 
 /// Whether [`solve`] gives each point the same joint angles whatever the
@@ -516,6 +568,19 @@ mod tests {
         b.build().unwrap()
     }
 
+    /// All of `path`'s `count` samples solved on this thread.
+    fn one_thread(
+        robot: &Robot,
+        path: &Path,
+        start: &[f64; 3],
+        count: usize,
+    ) -> Result<JointPath, Located> {
+        let mut out = JointPath::zeroed(count);
+        let n = solve_samples(robot, path, 0..usize::MAX, start, out.rows(0).1)?;
+        out.truncate(n);
+        Ok(out)
+    }
+
     /// The two halves solved apart join into the path solved in one go, bit
     /// for bit; an unreachable point in the second half, or in both, is the
     /// error of one go.
@@ -530,8 +595,10 @@ mod tests {
             let start = solve(&robot, &path.start(), &robot.home).unwrap();
             let count = path.sample_count(robot.resolution).unwrap();
             assert!(count >= PARALLEL_SAMPLES, "{count} samples");
-            let whole = solve_samples(&robot, path, 0..usize::MAX, &start, count);
-            (whole, JointPath::sample(&robot, path, &start))
+            (
+                one_thread(&robot, path, &start, count),
+                JointPath::sample(&robot, path, &start),
+            )
         };
         let (whole, halves) = one_go(&raster_then(350.0));
         let mut whole = whole.unwrap();
@@ -553,7 +620,7 @@ mod tests {
         let both = b.build().unwrap();
         let start = solve(&robot, &both.start(), &robot.home).unwrap();
         let count = both.sample_count(robot.resolution).unwrap();
-        let whole = solve_samples(&robot, &both, 0..usize::MAX, &start, count).unwrap_err();
+        let whole = one_thread(&robot, &both, &start, count).unwrap_err();
         let halves = JointPath::sample(&robot, &both, &start).unwrap_err();
         assert_eq!(format!("{whole:?}"), format!("{halves:?}"));
     }
