@@ -94,23 +94,90 @@ fn a_fixed_setting_cannot_change_after_motion() {
     assert!(r.headline.starts_with("error[E0920]"), "{}", r.headline);
 }
 
+/// The simulator with a stop button pressed (hold) as it ends the cycle a
+/// countdown reaches: a press at a known point of a move. A thread watching
+/// the progress instead raced the simulator, which can finish a move before
+/// that thread is scheduled (it failed 1 run in 3 on a loaded machine).
+struct PressAfter {
+    inner: pmo_runtime::sim::SimCard,
+    countdown: std::sync::Arc<std::sync::atomic::AtomicI64>,
+    stop: pmo_runtime::exec::StopRequest,
+}
+
+impl pmo_runtime::card::Card for PressAfter {
+    fn reset(&mut self) -> Result<(), pmo_runtime::card::CardError> {
+        self.inner.reset()
+    }
+    fn set_gain(&mut self, axis: u8, gain: u8) -> Result<(), pmo_runtime::card::CardError> {
+        self.inner.set_gain(axis, gain)
+    }
+    fn set_dda_time(&mut self, divisor: u16) -> Result<(), pmo_runtime::card::CardError> {
+        self.inner.set_dda_time(divisor)
+    }
+    fn period_s(&self) -> f64 {
+        self.inner.period_s()
+    }
+    fn load_pulses(&mut self, axis: u8, pulses: i32) -> Result<(), pmo_runtime::card::CardError> {
+        self.inner.load_pulses(axis, pulses)
+    }
+    fn enable_dda(&mut self) -> Result<(), pmo_runtime::card::CardError> {
+        self.inner.enable_dda()
+    }
+    fn read_error_counter(&mut self, axis: u8) -> Result<i32, pmo_runtime::card::CardError> {
+        self.inner.read_error_counter(axis)
+    }
+    fn axis_status(
+        &mut self,
+        axis: u8,
+    ) -> Result<pmo_runtime::card::AxisStatus, pmo_runtime::card::CardError> {
+        self.inner.axis_status(axis)
+    }
+    fn wait_cycle(&mut self) -> Result<u64, pmo_runtime::card::CardError> {
+        use std::sync::atomic::Ordering;
+        let cycle = self.inner.wait_cycle()?;
+        if self.countdown.load(Ordering::Relaxed) > 0
+            && self.countdown.fetch_sub(1, Ordering::Relaxed) == 1
+        {
+            self.stop.request(StopLevel::Hold);
+        }
+        Ok(cycle)
+    }
+    fn joint_angles(&self) -> Option<[f64; 3]> {
+        self.inner.joint_angles()
+    }
+    fn is_simulated(&self) -> bool {
+        self.inner.is_simulated()
+    }
+}
+
 #[test]
 fn a_stop_press_holds_the_move_and_the_session_goes_on_from_there() {
-    let mut live = live();
-    live.submit("goto weld.start;");
-    live.progress()
-        .store(0, std::sync::atomic::Ordering::Relaxed);
-    let stop = live.stop_request();
-    let progress = live.progress();
-    // Press once the move is a third of the way.
-    let watcher = std::thread::spawn(move || {
-        while progress.load(std::sync::atomic::Ordering::Relaxed) < 100 {
-            std::thread::yield_now();
-        }
-        stop.request(StopLevel::Hold);
-    });
+    use std::sync::{Arc, Mutex, atomic::AtomicI64, atomic::Ordering};
+    let countdown = Arc::new(AtomicI64::new(0));
+    let stop: Arc<Mutex<Option<pmo_runtime::exec::StopRequest>>> = Arc::default();
+    let (c, s) = (countdown.clone(), stop.clone());
+    let mut live = Live::with_card(
+        LiveOptions::default(),
+        Box::new(move |program, params, _| {
+            let card = PressAfter {
+                inner: pmo_runtime::sim::SimCard::for_program(program, params.clone()),
+                countdown: c.clone(),
+                stop: s
+                    .lock()
+                    .unwrap()
+                    .clone()
+                    .expect("the live session's stop button"),
+            };
+            Ok(Box::new(pmo_runtime::exec::Executor::new(card))
+                as Box<dyn pmo_runtime::live::LiveCard>)
+        }),
+    );
+    *stop.lock().unwrap() = Some(live.stop_request());
+    assert_ok(&live.submit(&setup()));
+    assert_ok(&live.submit("goto weld.start;"));
+    // Press a third of the way into the move (215 cycles).
+    countdown.store(70, Ordering::Relaxed);
     let r = live.submit("move weld time_optimal;");
-    watcher.join().unwrap();
     let m = r.motion.expect("a motion");
     assert_eq!(m.outcome, Outcome::Held, "{}", r.headline);
     let hold = m.hold.unwrap();
