@@ -39,6 +39,13 @@ impl ScriptPoint {
     /// The point in metres in the base frame.
     pub fn resolve(&self, state: &MotionState) -> Result<Point, ScriptError> {
         let names = ["x", "y", "z"];
+        // Static, not formatted per point: a raster's points are most of
+        // its script's time.
+        let what = [
+            "the x coordinate of a point",
+            "the y coordinate of a point",
+            "the z coordinate of a point",
+        ];
         let mut v = [0.0; 3];
         for (i, c) in self.coords.iter().enumerate() {
             if self.planar && i == 0 {
@@ -51,12 +58,7 @@ impl ScriptPoint {
                     &[names[i], &c.dim.described()],
                 ));
             }
-            v[i] = c
-                .expect(
-                    Dim::LENGTH,
-                    &format!("the {} coordinate of a point", names[i]),
-                )
-                .map_err(ScriptError::unit)?;
+            v[i] = c.expect(Dim::LENGTH, what[i]).map_err(ScriptError::unit)?;
         }
         if self.planar && state.in_space() {
             return Err(ScriptError::new(
