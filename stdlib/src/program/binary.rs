@@ -80,19 +80,30 @@ impl PulseProgram {
         w.write_all(&(meta.len() as u64).to_le_bytes())?;
         w.write_all(&meta)?;
         w.write_all(&(self.runs.len() as u64).to_le_bytes())?;
+        // One write per record: four through the buffer cost as much as
+        // the file system on a long program.
         for run in &self.runs {
-            for p in run.pulses {
-                w.write_all(&p.to_le_bytes())?;
+            let mut record = [0u8; RUN_BYTES as usize];
+            for (i, word) in run
+                .pulses
+                .iter()
+                .map(|p| p.to_le_bytes())
+                .chain([run.repeat.to_le_bytes()])
+                .enumerate()
+            {
+                record[4 * i..4 * i + 4].copy_from_slice(&word);
             }
-            w.write_all(&run.repeat.to_le_bytes())?;
+            w.write_all(&record)?;
         }
         if let Some(trajectory) = view.trajectory {
             w.write_all(&(trajectory.len() as u64).to_le_bytes())?;
             for s in trajectory {
                 let lambda = s.lambda.unwrap_or(f64::NAN);
-                for v in [s.t, s.q[0], s.q[1], s.q[2], lambda] {
-                    w.write_all(&v.to_le_bytes())?;
+                let mut record = [0u8; SAMPLE_BYTES as usize];
+                for (i, v) in [s.t, s.q[0], s.q[1], s.q[2], lambda].iter().enumerate() {
+                    record[8 * i..8 * i + 8].copy_from_slice(&v.to_le_bytes());
                 }
+                w.write_all(&record)?;
             }
         }
         Ok(())
