@@ -40,14 +40,35 @@ pub fn write_atomically(
         let f: File = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
         let mut w = BufWriter::with_capacity(1 << 16, f);
         write(&mut w)?;
-        let f = w.into_inner().map_err(io::IntoInnerError::into_error)?;
-        f.sync_all()?;
+        close(w.into_inner().map_err(io::IntoInnerError::into_error)?)?;
         fs::rename(&tmp, &target)
     })();
     if written.is_err() {
         let _ = fs::remove_file(&tmp);
     }
     written
+}
+
+/// Closes `f`, reporting what closing reports: a network file system sends
+/// the data at the close and only then knows the quota is exceeded, an error
+/// that dropping the file ignores. Not an fsync: a compiled program is made
+/// again from its script, as a compiler's output is, and a file a power cut
+/// left short is refused when read (every length in it is checked); the
+/// fsync was 12 ms of the 0.43 s of compiling a 2·10⁶-sample raster.
+fn close(f: File) -> io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::fd::IntoRawFd;
+        // SAFETY: the descriptor is owned here (taken from the File) and closed once.
+        if unsafe { libc::close(f.into_raw_fd()) } != 0 {
+            return Err(io::Error::last_os_error());
+        }
+        Ok(())
+    }
+    #[cfg(not(unix))]
+    {
+        f.sync_all()
+    }
 }
 
 /// Whether `a` and `b` name the same existing file (through links, other
