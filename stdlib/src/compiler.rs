@@ -87,6 +87,10 @@ struct Sampled<'p> {
     energy: Option<f64>,
     speed_bounds: Vec<SpeedBound>,
     blend: Option<BlendReport>,
+    /// The joint path and the plan (time law, controllable set) of a path
+    /// move, about 50 bytes a sample: freed while the pulses are counted,
+    /// before the trajectory is made, so that they do not add to its peak.
+    planned_from: Option<(JointPath, PlannedMove)>,
 }
 
 impl MotionCompiler {
@@ -206,14 +210,11 @@ impl MotionCompiler {
             .sample_within_limits(&joints, &mut planned)
             .map_err(relocate)?;
         let planned_duration = planned.timing.duration();
-        // The joint path and the plan (time law, controllable set) are
-        // about 50 bytes a sample: gone before anything more per cycle is
-        // made, they no longer add to the move's peak.
         let switches = std::mem::take(&mut planned.dominance_switches);
         let speed_bounds = std::mem::take(&mut planned.speed_bounds);
         let (cruise_transients, energy) = (planned.transients, planned.energy);
-        drop((joints, planned));
         let sampled = Sampled {
+            planned_from: Some((joints, planned)),
             kind,
             planned_duration,
             samples,
@@ -295,6 +296,7 @@ impl MotionCompiler {
             energy: None,
             speed_bounds: Vec::new(),
             blend: None,
+            planned_from: None,
         })
     }
 
@@ -379,37 +381,43 @@ impl MotionCompiler {
         .into())
     }
 
-    fn append(&mut self, m: Sampled<'_>) -> Result<&MoveRecord, Located> {
+    fn append(&mut self, mut m: Sampled<'_>) -> Result<&MoveRecord, Located> {
         let start_cycle = self.program.cycles();
         let mut encoder = self.encoder.clone();
         encoder.check_mapped(&self.q, &m.samples.q)?;
         let before = encoder.counts();
-        let mut pulses = Vec::with_capacity(m.samples.q.len());
-        for (j, q) in m.samples.q.iter().enumerate() {
-            let cycle = start_cycle + j as u64 + 1;
-            let p = encoder.next(q, cycle).map_err(|e| match &m.on_path {
-                Some(on) => {
-                    let lambda = m.samples.lambda[j];
-                    Located::at(e, on.segment_at(lambda), lambda)
-                }
-                None => Located::from(e),
-            })?;
-            pulses.push(p);
-        }
-        let after = encoder.counts();
         let period = self.clock.period;
-        let (peak_v, peak_a) = peaks(&self.q, &m.samples.q, period, |_| true);
-        let cruise_peaks = m.cruise_transients.map(|(start_end, stop_start)| {
-            let in_transient = |c: usize| {
-                let window = retime::acceleration_window(&m.samples, c);
-                retime::bounds_acceleration(Some((start_end, stop_start)), window)
-            };
-            CruisePeaks {
-                transient_acceleration: peaks(&self.q, &m.samples.q, period, in_transient).1,
-                cruising_acceleration: peaks(&self.q, &m.samples.q, period, |c| !in_transient(c)).1,
-                transients_m: [start_end, stop_start],
-            }
-        });
+        let planned_from = m.planned_from.take();
+        let sampled = &m;
+        let start = self.q;
+        // The pulses need the encoder's count cycle after cycle; the peaks
+        // and the freeing of the plan do not, and on a long move they go to
+        // the other core.
+        let long = sampled.samples.q.len() >= PARALLEL_APPEND_CYCLES;
+        let (pulses, (peak_v, peak_a, cruise_peaks)) = crate::halves::both_if(
+            long,
+            || {
+                let mut pulses = Vec::with_capacity(sampled.samples.q.len());
+                for (j, q) in sampled.samples.q.iter().enumerate() {
+                    let cycle = start_cycle + j as u64 + 1;
+                    let p = encoder.next(q, cycle).map_err(|e| match &sampled.on_path {
+                        Some(on) => {
+                            let lambda = sampled.samples.lambda[j];
+                            Located::at(e, on.segment_at(lambda), lambda)
+                        }
+                        None => Located::from(e),
+                    })?;
+                    pulses.push(p);
+                }
+                Ok::<_, Located>(pulses)
+            },
+            || {
+                drop(planned_from);
+                move_peaks(&start, sampled, period)
+            },
+        );
+        let pulses = pulses?;
+        let after = encoder.counts();
         let mut peak_pulses = [0u32; 3];
         for p in &pulses {
             for (m, v) in peak_pulses.iter_mut().zip(p) {
@@ -454,6 +462,32 @@ impl MotionCompiler {
         });
         Ok(self.program.moves.last().expect("just pushed"))
     }
+}
+
+/// Cycles from which a move's peaks are found, and its plan freed, on a
+/// second thread while its pulses are counted.
+const PARALLEL_APPEND_CYCLES: usize = 20_000;
+
+/// A move's peak joint velocity and acceleration at the DDA instants, and a
+/// cruise's in and out of its transients, from the pose `start` it leaves.
+fn move_peaks(
+    start: &[f64; 3],
+    m: &Sampled<'_>,
+    period: f64,
+) -> ([f64; 3], [f64; 3], Option<CruisePeaks>) {
+    let (peak_v, peak_a) = peaks(start, &m.samples.q, period, |_| true);
+    let cruise_peaks = m.cruise_transients.map(|(start_end, stop_start)| {
+        let in_transient = |c: usize| {
+            let window = retime::acceleration_window(&m.samples, c);
+            retime::bounds_acceleration(Some((start_end, stop_start)), window)
+        };
+        CruisePeaks {
+            transient_acceleration: peaks(start, &m.samples.q, period, in_transient).1,
+            cruising_acceleration: peaks(start, &m.samples.q, period, |c| !in_transient(c)).1,
+            transients_m: [start_end, stop_start],
+        }
+    });
+    (peak_v, peak_a, cruise_peaks)
 }
 
 /// The path a move runs on, and for a blended one the programmed segment

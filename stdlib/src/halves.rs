@@ -16,6 +16,20 @@ pub fn both<A, B: Send>(first: impl FnOnce() -> A, second: impl FnOnce() -> B + 
     both_on(Builder::new(), first, second)
 }
 
+/// [`both`] when the work is worth a thread (`long`); else `first` then
+/// `second`, here.
+pub fn both_if<A, B: Send>(
+    long: bool,
+    first: impl FnOnce() -> A,
+    second: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    if long {
+        both(first, second)
+    } else {
+        (first(), second())
+    }
+}
+
 /// [`both`], with `second`'s thread made by `builder`.
 fn both_on<A, B: Send>(
     builder: Builder,
