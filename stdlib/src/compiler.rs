@@ -431,6 +431,10 @@ impl MotionCompiler {
         // the way can leave up to half of a long move's trajectory allocated
         // and unused in the program that is kept.
         self.program.trajectory.reserve(pulses.len());
+        // And for its runs, counted first: grown by doubling, the runs of a
+        // 10⁶-cycle move were copied over and over, serially.
+        let changes = pulses.windows(2).filter(|w| w[0] != w[1]).count();
+        self.program.runs.reserve(changes + 1);
         for (j, p) in pulses.into_iter().enumerate() {
             self.program.push_cycle(p);
             self.program.trajectory.push(TrajectorySample {

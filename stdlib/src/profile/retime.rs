@@ -15,6 +15,7 @@ use crate::dda::CycleSamples;
 use crate::joint_path::JointPath;
 use crate::program::SpeedBound;
 use crate::robot::MotionLimits;
+use std::ops::Range;
 
 /// A finite-difference velocity counts as over its limit above vmax × (1 + this).
 pub const VELOCITY_TOLERANCE: f64 = 1e-7;
@@ -58,51 +59,114 @@ pub fn excesses(
     samples: &CycleSamples,
     period: f64,
     limits: &MotionLimits,
-    accel_bounded: impl Fn((f64, f64)) -> bool,
+    accel_bounded: impl Fn((f64, f64)) -> bool + Sync,
 ) -> Vec<Excess> {
     let n = samples.q.len();
     if n == 0 {
         return Vec::new();
     }
+    let scan = |cycles| Scan::of(start, samples, period, limits, &accel_bounded, cycles);
     // Sample c of the move: c = 0 the start, 1..=n the cycles, n + 1 the rest after.
-    let q = |c: usize| {
-        if c == 0 {
-            *start
-        } else {
-            samples.q[(c - 1).min(n - 1)]
-        }
-    };
-    let lambda = |c: usize| sample_lambda(samples, c);
-    let mut out: Vec<Excess> = Vec::new();
-    let mut open: [[Option<usize>; 2]; 3] = [[None; 2]; 3];
-    let mut prev_v = [0.0; 3];
-    for c in 1..=n + 1 {
-        let (a, b) = (q(c - 1), q(c));
-        for j in 0..3 {
-            let v = (b[j] - a[j]) / period;
-            let acc = (v - prev_v[j]) / period;
-            prev_v[j] = v;
-            let over_v = v.abs() / limits.vmax[j];
-            let velocity =
-                (over_v > 1.0 + VELOCITY_TOLERANCE).then(|| (over_v, (lambda(c - 1), lambda(c))));
-            let window = acceleration_window(samples, c);
-            let acceleration = limits.amax[j].and_then(|amax| {
-                let over = acc.abs() / amax;
-                (over > 1.0 + ACCELERATION_TOLERANCE && accel_bounded(window))
-                    .then_some((over, window))
-            });
-            for (slot, (bound, found)) in [
-                (Bound::Velocity, velocity),
-                (Bound::Acceleration, acceleration),
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                record(&mut out, &mut open[j][slot], found, bound, j);
+    if n < PARALLEL_CYCLES {
+        return scan(1..n + 2).out;
+    }
+    // A long move's second half on another thread; a run of offending
+    // cycles across the middle is one run, as in one pass.
+    let middle = n / 2 + 1;
+    let (mut low, high) = crate::halves::both(|| scan(1..middle), || scan(middle..n + 2));
+    let mut merged = Vec::new();
+    for (j, slots) in low.open.iter().enumerate() {
+        for (slot, open) in slots.iter().enumerate() {
+            if let (Some(i), Some(h)) = (*open, high.opened_first[j][slot]) {
+                let (e, f) = (&mut low.out[i], &high.out[h]);
+                e.ratio = e.ratio.max(f.ratio);
+                e.lambda = (e.lambda.0.min(f.lambda.0), e.lambda.1.max(f.lambda.1));
+                merged.push(h);
             }
         }
     }
-    out
+    let rest = high.out.into_iter().enumerate();
+    low.out
+        .extend(rest.filter(|(h, _)| !merged.contains(h)).map(|(_, e)| e));
+    low.out
+}
+
+/// Cycles from which [`excesses`] shares the work with a second thread.
+const PARALLEL_CYCLES: usize = 20_000;
+
+/// The excesses of a stretch of a move's samples, with what joins them to
+/// the stretches on either side.
+struct Scan {
+    out: Vec<Excess>,
+    /// Per joint and bound (velocity, acceleration), the run still open
+    /// after the stretch's last sample.
+    open: [[Option<usize>; 2]; 3],
+    /// Per joint and bound, the run its first sample opened.
+    opened_first: [[Option<usize>; 2]; 3],
+}
+
+impl Scan {
+    fn of(
+        start: &[f64; 3],
+        samples: &CycleSamples,
+        period: f64,
+        limits: &MotionLimits,
+        accel_bounded: &impl Fn((f64, f64)) -> bool,
+        cycles: Range<usize>,
+    ) -> Scan {
+        let n = samples.q.len();
+        let q = |c: usize| {
+            if c == 0 {
+                *start
+            } else {
+                samples.q[(c - 1).min(n - 1)]
+            }
+        };
+        let lambda = |c: usize| sample_lambda(samples, c);
+        let mut scan = Scan {
+            out: Vec::new(),
+            open: [[None; 2]; 3],
+            opened_first: [[None; 2]; 3],
+        };
+        // The velocity of the cycle before, as one pass computes it (at
+        // rest before the first).
+        let first = cycles.start;
+        let mut prev_v = [0.0; 3];
+        if first >= 2 {
+            let (a, b) = (q(first - 2), q(first - 1));
+            prev_v = [0, 1, 2].map(|j| (b[j] - a[j]) / period);
+        }
+        for c in cycles {
+            let (a, b) = (q(c - 1), q(c));
+            for j in 0..3 {
+                let v = (b[j] - a[j]) / period;
+                let acc = (v - prev_v[j]) / period;
+                prev_v[j] = v;
+                let over_v = v.abs() / limits.vmax[j];
+                let velocity = (over_v > 1.0 + VELOCITY_TOLERANCE)
+                    .then(|| (over_v, (lambda(c - 1), lambda(c))));
+                let window = acceleration_window(samples, c);
+                let acceleration = limits.amax[j].and_then(|amax| {
+                    let over = acc.abs() / amax;
+                    (over > 1.0 + ACCELERATION_TOLERANCE && accel_bounded(window))
+                        .then_some((over, window))
+                });
+                for (slot, (bound, found)) in [
+                    (Bound::Velocity, velocity),
+                    (Bound::Acceleration, acceleration),
+                ]
+                .into_iter()
+                .enumerate()
+                {
+                    record(&mut scan.out, &mut scan.open[j][slot], found, bound, j);
+                    if c == first {
+                        scan.opened_first[j][slot] = scan.open[j][slot];
+                    }
+                }
+            }
+        }
+        scan
+    }
 }
 
 /// The arc length of sample `c` of a move: 0 the start, 1..=n its cycles,
@@ -231,6 +295,49 @@ const PARALLEL_NODES: usize = 20_000;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// On a move long enough for two threads the excesses are those of one
+    /// pass, in order: a velocity run across the middle is one run, an
+    /// acceleration jump at the middle itself is found, and runs on either
+    /// side stay apart.
+    #[test]
+    fn excesses_found_in_halves_are_those_of_one_pass() {
+        let n = 2 * PARALLEL_CYCLES + 9;
+        let middle = n / 2 + 1;
+        let period = 1e-3;
+        // Joint 1 at 1 rad/s, 1.5 rad/s over cycles middle-40..middle+30;
+        // joint 2 still but for one step at the middle; joint 3 too fast early.
+        let mut q = vec![[0.0; 3]; n];
+        let mut theta = [0.0; 3];
+        for (c, sample) in q.iter_mut().enumerate() {
+            let c = c + 1;
+            theta[0] += period * if c + 40 >= middle && c < middle + 30 { 1.5 } else { 1.0 };
+            if c == middle {
+                theta[1] += 1e-6;
+            }
+            theta[2] += period * if (100..200).contains(&c) { 2.0 } else { 0.1 };
+            *sample = theta;
+        }
+        let samples = CycleSamples {
+            lambda: (1..=n).map(|c| c as f64 * 1e-4).collect(),
+            q,
+        };
+        let limits = MotionLimits {
+            vmax: [1.2, 1.0, 1.0],
+            amax: [Some(10.0), Some(0.5), None],
+        };
+        let all = |_| true;
+        let halves = excesses(&[0.0; 3], &samples, period, &limits, all);
+        let one = Scan::of(&[0.0; 3], &samples, period, &limits, &all, 1..n + 2).out;
+        assert_eq!(halves, one);
+        let velocity_runs = |j| {
+            one.iter()
+                .filter(|e| e.joint == j && e.bound == Bound::Velocity)
+                .count()
+        };
+        assert_eq!((velocity_runs(1), velocity_runs(3)), (1, 1), "{one:?}");
+        assert!(one.iter().any(|e| e.joint == 2 && e.bound == Bound::Acceleration));
+    }
 
     /// On a path long enough for two threads every kept point is still the
     /// lowest of its stretch, in order, with the feasible bound of the
