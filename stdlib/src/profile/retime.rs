@@ -311,7 +311,8 @@ mod tests {
         let mut theta = [0.0; 3];
         for (c, sample) in q.iter_mut().enumerate() {
             let c = c + 1;
-            theta[0] += period * if c + 40 >= middle && c < middle + 30 { 1.5 } else { 1.0 };
+            let fast = c + 40 >= middle && c < middle + 30;
+            theta[0] += period * if fast { 1.5 } else { 1.0 };
             if c == middle {
                 theta[1] += 1e-6;
             }
@@ -336,7 +337,10 @@ mod tests {
                 .count()
         };
         assert_eq!((velocity_runs(1), velocity_runs(3)), (1, 1), "{one:?}");
-        assert!(one.iter().any(|e| e.joint == 2 && e.bound == Bound::Acceleration));
+        assert!(
+            one.iter()
+                .any(|e| e.joint == 2 && e.bound == Bound::Acceleration)
+        );
     }
 
     /// On a path long enough for two threads every kept point is still the
