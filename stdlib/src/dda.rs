@@ -134,7 +134,8 @@ fn fill(
     q: &mut [[f64; 3]],
     lambda: &mut [f64],
 ) {
-    let mut intervals = timing.intervals(path).enumerate();
+    let t_first = duration * (first + 1) as f64 / n as f64;
+    let mut intervals = timing.intervals_before(path, t_first);
     let mut current = intervals.next();
     for (slot, (q, l)) in q.iter_mut().zip(lambda).enumerate() {
         let j = first + slot + 1;
@@ -160,7 +161,9 @@ mod tests {
     use super::*;
 
     /// A long move's cycles sampled on two threads are those of one pass
-    /// over them, bit for bit, and end exactly at the path's end.
+    /// over them, bit for bit, and end exactly at the path's end: the second
+    /// half starting from a checkpoint of the law's times, and for a
+    /// stretched law from the start.
     #[test]
     fn cycles_sampled_in_halves_are_those_of_one_pass() {
         let n = 5000;
@@ -174,23 +177,27 @@ mod tests {
         // Accelerating from rest, then at 0.02 m/s: about 2.5·10⁵ cycles of 1 ms.
         let x = (0..=n).map(|i| (i as f64 * 1e-4).min(4e-4)).collect();
         let timing = Timing::from_nodes(&path, x).unwrap();
-        let halves = sample(&path, &timing, 1e-3);
-        let cycles = halves.q.len();
-        assert!(cycles >= 2 * PARALLEL_CYCLES, "{cycles} cycles");
-        let mut one = CycleSamples {
-            q: vec![[0.0; 3]; cycles],
-            lambda: vec![0.0; cycles],
-        };
-        fill(
-            &path,
-            &timing,
-            (timing.duration(), cycles),
-            0,
-            &mut one.q,
-            &mut one.lambda,
-        );
-        assert_eq!(halves, one);
-        assert_eq!(halves.lambda.last(), Some(&path.length()));
+        let mut stretched = timing.clone();
+        stretched.stretch(1.25);
+        for timing in [timing, stretched] {
+            let halves = sample(&path, &timing, 1e-3);
+            let cycles = halves.q.len();
+            assert!(cycles >= 2 * PARALLEL_CYCLES, "{cycles} cycles");
+            let mut one = CycleSamples {
+                q: vec![[0.0; 3]; cycles],
+                lambda: vec![0.0; cycles],
+            };
+            fill(
+                &path,
+                &timing,
+                (timing.duration(), cycles),
+                0,
+                &mut one.q,
+                &mut one.lambda,
+            );
+            assert_eq!(halves, one);
+            assert_eq!(halves.lambda.last(), Some(&path.length()));
+        }
     }
 
     #[test]

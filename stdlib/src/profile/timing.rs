@@ -45,7 +45,15 @@ pub struct Timing {
     slowdown: f64,
     /// Total duration, seconds (as stretched).
     duration: f64,
+    /// The start time of every [`CHECKPOINT_INTERVALS`]th interval before
+    /// any stretch, summed as [`Timing::intervals`] sums it: where a walk
+    /// from the middle of a long move starts without walking to there.
+    checkpoints: Vec<f64>,
 }
+
+/// Intervals between two of a law's [`Timing::checkpoints`]: 8 bytes per
+/// this many samples.
+const CHECKPOINT_INTERVALS: usize = 1024;
 
 impl Default for Timing {
     fn default() -> Self {
@@ -53,6 +61,7 @@ impl Default for Timing {
             speeds: Speeds::Intervals(Vec::new()),
             slowdown: 1.0,
             duration: 0.0,
+            checkpoints: Vec::new(),
         }
     }
 }
@@ -80,15 +89,19 @@ impl Timing {
             speeds,
             slowdown: 1.0,
             duration: 0.0,
+            checkpoints: Vec::with_capacity(path.intervals() / CHECKPOINT_INTERVALS + 1),
         };
-        let mut t = 0.0;
-        for k in 0..path.intervals() {
-            let (a, b) = law.speeds_of(k);
-            let duration = 2.0 * path.interval_length(k) / (a + b);
-            if !(duration.is_finite() && duration > 0.0) {
-                return Err((k, law.speeds));
+        let (mut t, n) = (0.0, path.intervals());
+        for first in (0..n).step_by(CHECKPOINT_INTERVALS) {
+            law.checkpoints.push(t);
+            for k in first..(first + CHECKPOINT_INTERVALS).min(n) {
+                let (a, b) = law.speeds_of(k);
+                let duration = 2.0 * path.interval_length(k) / (a + b);
+                if !(duration.is_finite() && duration > 0.0) {
+                    return Err((k, law.speeds));
+                }
+                t += duration;
             }
-            t += duration;
         }
         law.duration = t;
         Ok(law)
@@ -132,8 +145,37 @@ impl Timing {
         &'a self,
         path: &'a JointPath,
     ) -> impl Iterator<Item = IntervalTiming> + 'a {
-        let mut t = 0.0;
-        (0..self.len()).map(move |k| {
+        self.walk(path, 0, 0.0).map(|(_, iv)| iv)
+    }
+
+    /// (k, interval k) of [`Self::intervals`], from an interval that starts
+    /// before `t` (seconds) on: a long move's second half of DDA cycles
+    /// starts there, the same numbers without the walk from the start that
+    /// was a tenth of its sampling. A stretched law walks from the start
+    /// (its times are summed from stretched speeds).
+    pub fn intervals_before<'a>(
+        &'a self,
+        path: &'a JointPath,
+        t: f64,
+    ) -> impl Iterator<Item = (usize, IntervalTiming)> + 'a {
+        let unstretched = self.slowdown == 1.0;
+        let before = match unstretched {
+            true => self.checkpoints.partition_point(|&c| c < t).saturating_sub(1),
+            false => 0,
+        };
+        let t0 = self.checkpoints.get(before).copied().unwrap_or(0.0);
+        self.walk(path, before * CHECKPOINT_INTERVALS, if unstretched { t0 } else { 0.0 })
+    }
+
+    /// (k, interval k) from interval `first`, which starts at `t0`.
+    fn walk<'a>(
+        &'a self,
+        path: &'a JointPath,
+        first: usize,
+        t0: f64,
+    ) -> impl Iterator<Item = (usize, IntervalTiming)> + 'a {
+        let mut t = t0;
+        (first..self.len()).map(move |k| {
             let (a, b) = self.speeds_of(k);
             let (v_start, v_end) = (a / self.slowdown, b / self.slowdown);
             let duration = 2.0 * path.interval_length(k) / (v_start + v_end);
@@ -144,7 +186,7 @@ impl Timing {
                 v_end,
             };
             t += duration;
-            iv
+            (k, iv)
         })
     }
 
