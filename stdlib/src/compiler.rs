@@ -427,22 +427,34 @@ impl MotionCompiler {
         let cycles = pulses.len() as u64;
         // Everything succeeded: commit.
         let t0 = self.program.end_time();
-        // Room for the move at once (amortised, as a push would): doubling on
-        // the way can leave up to half of a long move's trajectory allocated
-        // and unused in the program that is kept.
-        self.program.trajectory.reserve(pulses.len());
-        // And for its runs, counted first: grown by doubling, the runs of a
-        // 10⁶-cycle move were copied over and over, serially.
-        let changes = pulses.windows(2).filter(|w| w[0] != w[1]).count();
-        self.program.runs.reserve(changes + 1);
-        for (j, p) in pulses.into_iter().enumerate() {
-            self.program.push_cycle(p);
-            self.program.trajectory.push(TrajectorySample {
-                t: t0 + (j + 1) as f64 * period,
-                q: m.samples.q[j],
-                lambda: m.on_path.is_some().then(|| m.samples.lambda[j]),
-            });
-        }
+        let PulseProgram {
+            runs, trajectory, ..
+        } = &mut self.program;
+        let (samples, on_path) = (&m.samples, m.on_path.is_some());
+        // The runs need the run before; a trajectory sample needs only its
+        // cycle, and on a long move they are written on the other core.
+        crate::halves::both_if(
+            long,
+            || {
+                // Room for the runs at once, counted first: grown by
+                // doubling, a 10⁶-cycle move's were copied over and over.
+                let changes = pulses.windows(2).filter(|w| w[0] != w[1]).count();
+                runs.reserve(changes + 1);
+                for &p in &pulses {
+                    crate::program::push_cycle_to(runs, p);
+                }
+            },
+            // An exact-size extension reserves the move at once: doubling
+            // on the way could leave up to half of a long move's trajectory
+            // allocated and unused in the program that is kept.
+            || {
+                trajectory.extend((0..samples.q.len()).map(|j| TrajectorySample {
+                    t: t0 + (j + 1) as f64 * period,
+                    q: samples.q[j],
+                    lambda: on_path.then(|| samples.lambda[j]),
+                }))
+            },
+        );
         if let Some(last) = m.samples.q.last() {
             self.q = *last;
         }

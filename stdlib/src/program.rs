@@ -265,6 +265,15 @@ pub struct PulseProgram {
     pub trajectory: Vec<TrajectorySample>,
 }
 
+/// [`PulseProgram::push_cycle`] on the runs alone, while the trajectory is
+/// written elsewhere.
+pub(crate) fn push_cycle_to(runs: &mut Vec<PulseRun>, pulses: PulseTriple) {
+    match runs.last_mut() {
+        Some(run) if run.pulses == pulses && run.repeat < u32::MAX => run.repeat += 1,
+        _ => runs.push(PulseRun { pulses, repeat: 1 }),
+    }
+}
+
 impl Serialize for PulseProgram {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         self.written(true).serialize(s)
@@ -326,10 +335,7 @@ impl PulseProgram {
 
     /// Appends one cycle's pulses, extending the last run when it repeats.
     pub fn push_cycle(&mut self, pulses: PulseTriple) {
-        match self.runs.last_mut() {
-            Some(run) if run.pulses == pulses && run.repeat < u32::MAX => run.repeat += 1,
-            _ => self.runs.push(PulseRun { pulses, repeat: 1 }),
-        }
+        push_cycle_to(&mut self.runs, pulses);
     }
 
     /// Appends `n` cycles of the same pulses as runs (a long wait costs one run, not `n` cycles).

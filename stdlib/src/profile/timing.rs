@@ -160,11 +160,18 @@ impl Timing {
     ) -> impl Iterator<Item = (usize, IntervalTiming)> + 'a {
         let unstretched = self.slowdown == 1.0;
         let before = match unstretched {
-            true => self.checkpoints.partition_point(|&c| c < t).saturating_sub(1),
+            true => self
+                .checkpoints
+                .partition_point(|&c| c < t)
+                .saturating_sub(1),
             false => 0,
         };
         let t0 = self.checkpoints.get(before).copied().unwrap_or(0.0);
-        self.walk(path, before * CHECKPOINT_INTERVALS, if unstretched { t0 } else { 0.0 })
+        self.walk(
+            path,
+            before * CHECKPOINT_INTERVALS,
+            if unstretched { t0 } else { 0.0 },
+        )
     }
 
     /// (k, interval k) from interval `first`, which starts at `t0`.
