@@ -52,13 +52,17 @@ pub fn run(
         Err(code) => return code,
     };
     let mut program = c.program;
-    if !flags.trajectory && flags.format != Format::Csv {
-        // Not written: its memory (most of a long program's) goes now.
-        program.trajectory.truncate(1);
-        program.trajectory.shrink_to_fit();
-    }
+    // Not written: its memory (most of a long program's) is given back on
+    // another thread while the program is written (4 ms of a 10⁶-cycle
+    // program's, serially).
+    // Where no thread can be started, it goes here, at once.
+    let unwritten = (!flags.trajectory && flags.format != Format::Csv).then(|| {
+        let start = program.trajectory[0];
+        let spent = std::mem::replace(&mut program.trajectory, vec![start]);
+        std::thread::Builder::new().spawn(move || drop(spent)).ok()
+    });
     let write = |w: &mut dyn Write| write_program(w, &program, flags);
-    match output {
+    let code = match output {
         None => match out.stream_stdout(write) {
             Ok(()) => 0,
             Err(e) if e.kind() == io::ErrorKind::BrokenPipe => 0,
@@ -76,7 +80,11 @@ pub fn run(
                 EXIT_USAGE
             }
         },
+    };
+    if let Some(freeing) = unwritten.flatten() {
+        let _ = freeing.join();
     }
+    code
 }
 
 /// Writes the program in `flags.format`. Through a buffer of its own: the
