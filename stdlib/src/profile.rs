@@ -313,11 +313,12 @@ pub fn plan(
             Some(own.as_slice())
         }
     };
-    let speed_bounds = retime::speed_bounds(
-        path,
-        |i| limits::IntervalBounds::collocated_node_bound(path, limits, i),
-        feasible,
-    );
+    let lowest_caps = shaped.lowest_caps.unwrap_or_else(|| {
+        retime::LowestCaps::computed(path.lambda.len(), |i| {
+            limits::IntervalBounds::collocated_node_bound(path, limits, i)
+        })
+    });
+    let speed_bounds = retime::speed_bounds(path, &lowest_caps, feasible);
     Ok(PlannedMove {
         timing: shaped.timing,
         dominance_switches,
@@ -334,6 +335,8 @@ struct Shaped {
     timing: Timing,
     /// The cruise's transients, as in [`PlannedMove::transients`].
     transients: Option<(f64, f64)>,
+    /// The lowest velocity caps, where a time-optimal solve gathered them.
+    lowest_caps: Option<retime::LowestCaps>,
 }
 
 impl Shaping {
@@ -342,6 +345,7 @@ impl Shaping {
         let plain = |timing| Shaped {
             timing,
             transients: None,
+            lowest_caps: None,
         };
         match &self.law {
             Law::Formula { speed } => Ok(plain(formula::dominant_joint(path, speed)?)),
@@ -349,7 +353,10 @@ impl Shaping {
             Law::TimeOptimal { cap } => {
                 let solved = topp::time_optimal(path, cap, limits, &self.scale);
                 self.controllable = solved.controllable;
-                Ok(plain(node_timing(path, solved.x)?))
+                Ok(Shaped {
+                    lowest_caps: solved.lowest_caps,
+                    ..plain(node_timing(path, solved.x)?)
+                })
             }
             Law::Cruise { cap } => {
                 let c = formula::cruise_with_transients(path, cap, limits, &self.scale);
@@ -382,6 +389,7 @@ impl Shaping {
         let mut solved = topp::TimeOptimal {
             x,
             controllable: std::mem::take(&mut self.controllable),
+            lowest_caps: None,
         };
         // Each re-solve runs on until the solution is as it was, so one
         // after another they give the whole solve.
@@ -394,6 +402,7 @@ impl Shaping {
             Ok(timing) => Ok(Shaped {
                 timing,
                 transients: None,
+                lowest_caps: None,
             }),
             Err((_, mut x)) => {
                 for overwritten in undo.iter().rev() {

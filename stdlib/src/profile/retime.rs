@@ -243,28 +243,112 @@ pub fn intervals_spanning(path: &JointPath, (lo, hi): (f64, f64)) -> (usize, usi
 /// At most this many points of the speed bounds are kept for plots.
 const SPEED_BOUND_POINTS: usize = 1000;
 
-/// The velocity-limit curve (from x caps at the nodes, `velocity_cap(i)`:
-/// computed as it is read, since a stored copy was 8 bytes a sample at the
-/// planner's peak) and the acceleration-feasible bound (the controllable
-/// set, when acceleration is limited), thinned to at most
-/// [`SPEED_BOUND_POINTS`] by keeping the lowest point of each stretch, so
-/// that every dip stays visible. On a long path the second half of the
-/// stretches is computed on a second thread: a tangent at every node was a
-/// tenth of a long compile's one thread.
+/// The stretches of nodes each speed bound is the lowest point of, for a
+/// path of `nodes`: (nodes a stretch, stretches).
+fn stretches(nodes: usize) -> (usize, usize) {
+    let bin = nodes.div_ceil(SPEED_BOUND_POINTS).max(1);
+    (bin, nodes.div_ceil(bin))
+}
+
+/// The node of lowest velocity cap (x = λ̇², from the joints' velocity
+/// limits at its tangent) in each stretch of [`speed_bounds`], the first of
+/// equal ones. The time-optimal forward pass gathers them from the tangents
+/// it has in hand; computing a tangent at every node for them alone was a
+/// tenth of a long compile ([`LowestCaps::computed`] still does, for the
+/// profiles without that pass).
+#[derive(Debug, Clone)]
+pub struct LowestCaps {
+    bin: usize,
+    lowest: Vec<Option<(usize, f64)>>,
+    /// The stretch the last node offered is in, and its nodes.
+    current: usize,
+    nodes: Range<usize>,
+}
+
+/// Equal where every stretch has the same lowest node and cap, wherever
+/// the passes that found them stopped.
+impl PartialEq for LowestCaps {
+    fn eq(&self, other: &Self) -> bool {
+        (self.bin, &self.lowest) == (other.bin, &other.lowest)
+    }
+}
+
+impl LowestCaps {
+    /// None yet, for a path of `nodes`.
+    pub fn new(nodes: usize) -> Self {
+        let (bin, bins) = stretches(nodes);
+        LowestCaps {
+            bin,
+            lowest: vec![None; bins],
+            current: 0,
+            nodes: 0..0,
+        }
+    }
+
+    /// Every node's `velocity_cap(i)` of a path of `nodes`, on two threads
+    /// for a long one.
+    pub fn computed(nodes: usize, velocity_cap: impl Fn(usize) -> f64 + Sync) -> Self {
+        let offer_all = |range: Range<usize>| {
+            let mut lowest = LowestCaps::new(nodes);
+            for i in range {
+                lowest.offer(i, velocity_cap(i));
+            }
+            lowest
+        };
+        if nodes < PARALLEL_NODES {
+            return offer_all(0..nodes);
+        }
+        let (a, b) =
+            crate::halves::both(|| offer_all(0..nodes / 2), || offer_all(nodes / 2..nodes));
+        a.merged(&b)
+    }
+
+    /// Node `i`'s cap: kept if lower than its stretch's so far (nodes come
+    /// in order; one offered again changes nothing).
+    #[inline]
+    pub fn offer(&mut self, i: usize, cap: f64) {
+        if !self.nodes.contains(&i) {
+            self.current = i / self.bin;
+            let start = self.current * self.bin;
+            self.nodes = start..start + self.bin;
+        }
+        let Some(slot) = self.lowest.get_mut(self.current) else {
+            return;
+        };
+        match slot {
+            Some((_, low)) if cap.total_cmp(low).is_ge() => {}
+            _ => *slot = Some((i, cap)),
+        }
+    }
+
+    /// The lower of this and `other` in each stretch, the first node of equal ones.
+    pub fn merged(mut self, other: &LowestCaps) -> Self {
+        for (mine, theirs) in self.lowest.iter_mut().zip(&other.lowest) {
+            if let Some((j, c)) = *theirs {
+                match *mine {
+                    Some((i, low)) if low.total_cmp(&c).then(i.cmp(&j)).is_le() => {}
+                    _ => *mine = Some((j, c)),
+                }
+            }
+        }
+        self
+    }
+}
+
+/// The velocity-limit curve (the `lowest` caps) and the
+/// acceleration-feasible bound (the controllable set, when acceleration is
+/// limited), thinned to at most [`SPEED_BOUND_POINTS`] by keeping the lowest
+/// point of each stretch, so that every dip stays visible.
 pub fn speed_bounds(
     path: &JointPath,
-    velocity_cap: impl Fn(usize) -> f64 + Sync,
+    lowest: &LowestCaps,
     feasible: Option<&[f64]>,
 ) -> Vec<SpeedBound> {
     let n = path.lambda.len();
-    let bin = n.div_ceil(SPEED_BOUND_POINTS).max(1);
-    let bins = n.div_ceil(bin);
+    let (bin, bins) = stretches(n);
     let stretch = |b: usize| {
         let range = b * bin..((b + 1) * bin).min(n);
-        let (low, cap) = range
-            .clone()
-            .map(|i| (i, velocity_cap(i)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let (low, cap) = lowest.lowest.get(b).copied().flatten()?;
         let velocity_limit = cap.sqrt();
         let feasible = match feasible {
             Some(f) => range.map(|i| f[i]).fold(f64::INFINITY, f64::min).sqrt(),
@@ -358,7 +442,7 @@ mod tests {
         };
         let cap = |i: usize| 1.0 + ((i * 7919) % 1009) as f64;
         let feasible: Vec<f64> = (0..n).map(|i| 0.5 + ((i * 104_729) % 997) as f64).collect();
-        let bounds = speed_bounds(&path, cap, Some(&feasible));
+        let bounds = speed_bounds(&path, &LowestCaps::computed(n, cap), Some(&feasible));
         let bin = n.div_ceil(SPEED_BOUND_POINTS);
         assert_eq!(bounds.len(), n.div_ceil(bin));
         for (b, bound) in bounds.iter().enumerate() {
@@ -374,6 +458,30 @@ mod tests {
                 .fold(f64::INFINITY, f64::min)
                 .sqrt();
             assert_eq!(bound.feasible, f.min(bound.velocity_limit));
+        }
+    }
+
+    /// Caps offered by passes over pieces of the path, in any order of
+    /// pieces and some nodes twice, merge into every node's in one pass:
+    /// the first of equal lowest caps too.
+    #[test]
+    fn lowest_caps_offered_in_pieces_are_those_of_one_pass() {
+        let n = 5 * SPEED_BOUND_POINTS + 3;
+        let cap = |i: usize| ((i * 7919) % 13) as f64;
+        let one = LowestCaps::computed(n, cap);
+        let piece = |range: std::ops::Range<usize>| {
+            let mut l = LowestCaps::new(n);
+            range.for_each(|i| l.offer(i, cap(i)));
+            l
+        };
+        let pieces = piece(n / 2..n)
+            .merged(&piece(n / 3..n / 2 + 40))
+            .merged(&piece(0..n / 3 + 1));
+        assert_eq!(pieces.lowest, one.lowest);
+        for (b, lowest) in one.lowest.iter().enumerate() {
+            let range = b * one.bin..((b + 1) * one.bin).min(n);
+            let first_lowest = range.min_by(|&i, &j| cap(i).total_cmp(&cap(j)));
+            assert_eq!(lowest.map(|(i, _)| i), first_lowest, "stretch {b}");
         }
     }
 }

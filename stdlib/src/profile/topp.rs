@@ -16,6 +16,8 @@
 //! is a tiny 2-D linear programme, solved exactly by a Newton
 //! search on the active constraints instead of a general LP solver.
 
+use super::limits::IntervalBounds;
+use super::retime::LowestCaps;
 use crate::joint_path::{Derivatives, IntervalEnds, JointPath};
 use crate::robot::MotionLimits;
 use std::ops::Range;
@@ -155,6 +157,9 @@ fn max_u(planes: &[HalfPlane], x: f64) -> f64 {
 pub struct TimeOptimal {
     pub x: Vec<f64>,
     pub controllable: Vec<f64>,
+    /// The lowest velocity caps for the plot's speed bounds, which the
+    /// forward pass of [`time_optimal`] gathers on its way.
+    pub lowest_caps: Option<LowestCaps>,
 }
 
 /// `cap` with the nodes where the motion must be at rest set to zero: both
@@ -230,6 +235,7 @@ pub fn time_optimal(
     let mut t = TimeOptimal {
         x: vec![0.0; n + 1],
         controllable: vec![0.0; n + 1],
+        lowest_caps: None,
     };
     match split_node(path, n) {
         Some(m) => t.solve_in_halves(path, cap, limits, scale, m),
@@ -269,9 +275,11 @@ impl TimeOptimal {
         scale: &[f64],
     ) {
         let n = path.intervals();
+        let mut lowest = LowestCaps::new(n + 1);
         let mut w = self.window();
         w.backward(path, cap, limits, scale, 0..n, None);
-        w.forward(path, limits, scale, 0..n, None, None);
+        w.forward(path, limits, scale, 0..n, None, Keep::lowest(&mut lowest));
+        self.lowest_caps = Some(lowest);
     }
 
     /// Solves on two threads, split at node `m`, with the same numbers as
@@ -307,14 +315,35 @@ impl TimeOptimal {
         self.window()
             .backward(path, cap, limits, scale, 0..m + 1, Some(m));
         self.x[m] = self.controllable[m];
+        let (mut below, mut above, mut between) = (
+            LowestCaps::new(n + 1),
+            LowestCaps::new(n + 1),
+            LowestCaps::new(n + 1),
+        );
         self.halves(m, |low, high| {
             crate::halves::both(
-                || low.forward(path, limits, scale, 0..m - 1, None, None),
-                || high.forward(path, limits, scale, m..n, None, None),
+                || {
+                    low.forward(
+                        path,
+                        limits,
+                        scale,
+                        0..m - 1,
+                        None,
+                        Keep::lowest(&mut below),
+                    )
+                },
+                || high.forward(path, limits, scale, m..n, None, Keep::lowest(&mut above)),
             );
         });
-        self.window()
-            .forward(path, limits, scale, m - 1..n, Some(m), None);
+        self.window().forward(
+            path,
+            limits,
+            scale,
+            m - 1..n,
+            Some(m),
+            Keep::lowest(&mut between),
+        );
+        self.lowest_caps = Some(below.merged(&above).merged(&between));
     }
 
     /// The solution as two windows split at node `m`: below, x of nodes
@@ -391,9 +420,29 @@ impl TimeOptimal {
             scale,
             from..n,
             Some(last + 1),
-            Some(&mut overwritten.old),
+            Keep {
+                overwritten: Some(&mut overwritten.old),
+                lowest_caps: None,
+            },
         );
         overwritten
+    }
+}
+
+/// What a forward pass keeps besides x: the values it overwrites, in order
+/// ([`Overwritten`]), and the lowest velocity caps it passes.
+#[derive(Default)]
+struct Keep<'k> {
+    overwritten: Option<&'k mut Vec<f64>>,
+    lowest_caps: Option<&'k mut LowestCaps>,
+}
+
+impl<'k> Keep<'k> {
+    fn lowest(lowest: &'k mut LowestCaps) -> Self {
+        Keep {
+            lowest_caps: Some(lowest),
+            ..Keep::default()
+        }
     }
 }
 
@@ -447,7 +496,7 @@ impl<'a> Window<'a> {
     /// The greatest admissible acceleration over `intervals`, from the
     /// first's start on, staying controllable. With `rejoin_after =
     /// Some(b)`, stops after node `b` at the first node where the motion is
-    /// as before. With `old`, keeps there the values it overwrites, in order.
+    /// as before. Keeps what `keep` asks for on the way.
     fn forward(
         &mut self,
         path: &JointPath,
@@ -455,12 +504,20 @@ impl<'a> Window<'a> {
         scale: &[f64],
         intervals: Range<usize>,
         rejoin_after: Option<usize>,
-        mut old: Option<&mut Vec<f64>>,
+        mut keep: Keep<'_>,
     ) {
         let mut planes = [HalfPlane::default(); MAX_CONSTRAINTS];
         let mut ends_of = IntervalEnds::new(path);
+        let last = path.intervals().saturating_sub(1);
         for i in intervals {
             let ends = ends_of.of(i);
+            if let Some(lowest) = keep.lowest_caps.as_deref_mut() {
+                let bound = |slope| IntervalBounds::velocity_bound(limits, slope);
+                lowest.offer(i, bound(&ends.0.0));
+                if i == last {
+                    lowest.offer(i + 1, bound(&ends.1.0));
+                }
+            }
             let m = self.interval_planes(path, limits, scale, (i, ends), &mut planes);
             let x = *self.x(i);
             let u = max_u(&planes[..m], x);
@@ -469,7 +526,7 @@ impl<'a> Window<'a> {
             if rejoin_after.is_some_and(|b| i + 1 > b) && next == *self.x(i + 1) {
                 return;
             }
-            if let Some(old) = old.as_deref_mut() {
+            if let Some(old) = keep.overwritten.as_deref_mut() {
                 old.push(*self.x(i + 1));
             }
             *self.x(i + 1) = next;
@@ -510,6 +567,7 @@ pub fn controllable(
     let mut t = TimeOptimal {
         x: Vec::new(),
         controllable: vec![0.0; n + 1],
+        lowest_caps: None,
     };
     t.window().backward(path, cap, limits, scale, 0..n, None);
     t.controllable
@@ -624,6 +682,11 @@ mod tests {
         let split = time_optimal(&jp, &VELOCITY_CAPS, &robot.limits, &[]);
         assert_eq!(split, in_one_pass(&jp, &robot.limits));
         assert!(split.x.iter().filter(|&&x| x > 0.0).count() > n / 2);
+        // The lowest caps its passes gathered are every node's.
+        let every_node = LowestCaps::computed(n + 1, |i| {
+            IntervalBounds::collocated_node_bound(&jp, &robot.limits, i)
+        });
+        assert_eq!(split.lowest_caps, Some(every_node));
     }
 
     const VELOCITY_CAPS: Caps = Caps::VelocityLimits {
@@ -636,6 +699,7 @@ mod tests {
         let mut one = TimeOptimal {
             x: vec![0.0; n + 1],
             controllable: vec![0.0; n + 1],
+            lowest_caps: None,
         };
         one.solve_in_one_pass(jp, &VELOCITY_CAPS, limits, &[]);
         one
