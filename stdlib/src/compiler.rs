@@ -444,9 +444,10 @@ impl MotionCompiler {
                     crate::program::push_cycle_to(runs, p);
                 }
             },
-            // An exact-size extension reserves the move at once: doubling
-            // on the way could leave up to half of a long move's trajectory
-            // allocated and unused in the program that is kept.
+            // An exact-size extension reserves room for the move at once
+            // (amortised, as a push would): doubling on the way could leave
+            // up to half of a long move's trajectory allocated and unused in
+            // the program that is kept.
             || {
                 trajectory.extend((0..samples.q.len()).map(|j| TrajectorySample {
                     t: t0 + (j + 1) as f64 * period,
