@@ -185,8 +185,6 @@ pub enum Caps {
     /// times `lowered` where a retiming lowered them (empty until then: 1
     /// everywhere). Each pass computes them from the tangent it has in hand
     /// at the node, where storing them cost 8 bytes a sample.
-    ///
-    /// [`IntervalBounds::collocated_node_bound`]: super::limits::IntervalBounds::collocated_node_bound
     VelocityLimits { lowered: Vec<f64> },
 }
 
@@ -199,7 +197,7 @@ impl Caps {
                 if i == 0 || path.is_corner(i) {
                     return 0.0;
                 }
-                let bound = super::limits::IntervalBounds::velocity_bound(limits, slope);
+                let bound = IntervalBounds::velocity_bound(limits, slope);
                 bound * lowered.get(i).copied().unwrap_or(1.0)
             }
         }
@@ -592,8 +590,7 @@ mod tests {
             ..paper_robot()
         };
         let jp = JointPath::sample(&robot, &fig3_path().unwrap(), &robot.home).unwrap();
-        let bounds =
-            super::super::limits::IntervalBounds::collocated_node_bounds(&jp, &robot.limits);
+        let bounds = IntervalBounds::collocated_node_bounds(&jp, &robot.limits);
         let cap = Caps::Given(with_stops(&jp, bounds));
         (jp, robot.limits, cap)
     }
