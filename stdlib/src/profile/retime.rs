@@ -337,7 +337,7 @@ impl LowestCaps {
 
 /// The velocity-limit curve (the `lowest` caps) and the
 /// acceleration-feasible bound (the controllable set, when acceleration is
-/// limited), thinned to at most [`SPEED_BOUND_POINTS`] by keeping the lowest
+/// limited), thinned to at most `SPEED_BOUND_POINTS` (1000) by keeping the lowest
 /// point of each stretch, so that every dip stays visible.
 pub fn speed_bounds(
     path: &JointPath,
