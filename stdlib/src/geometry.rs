@@ -22,7 +22,7 @@ pub use blend::{
     BlendReport, Blended, MIN_BLEND, MIN_RADIUS, REVERSAL_ANGLE, StopReason, StoppedCorner, blend,
 };
 pub use builder::PathBuilder;
-pub use path::{Corner, MAX_SAMPLES, Path};
+pub use path::{Corner, JUNCTION_SPLIT, MAX_SAMPLES, Path};
 pub use segment::Segment;
 
 /// A point in the robot base frame, metres.

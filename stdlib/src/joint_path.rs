@@ -223,34 +223,7 @@ impl JointPath {
             }
             return slope;
         }
-        // Unequal spacing: the derivative at λ_i of the Lagrange polynomial
-        // through the window.
-        let window = a..=b;
-        for t in window.clone() {
-            let w = if t == i {
-                window
-                    .clone()
-                    .filter(|&m| m != i)
-                    .map(|m| 1.0 / (l[i] - l[m]))
-                    .sum()
-            } else {
-                let up: f64 = window
-                    .clone()
-                    .filter(|&m| m != i && m != t)
-                    .map(|m| l[i] - l[m])
-                    .product();
-                let down: f64 = window
-                    .clone()
-                    .filter(|&m| m != t)
-                    .map(|m| l[t] - l[m])
-                    .product();
-                up / down
-            };
-            for j in 0..3 {
-                slope[j] += w * (q[t][j] - q[i][j]);
-            }
-        }
-        slope
+        unequal_slope(l, q, i, a..=b)
     }
 
     /// (θ', θ'') at the start and at the end of interval `k`, of the cubic
@@ -352,6 +325,58 @@ impl JointPath {
         }
         Ok(out)
     }
+}
+
+/// dθ/dλ at sample `i` from its stencil `window` (at most five samples)
+/// where they are not equally spaced (a goto's nodes, an arc's graded
+/// ends): the derivative at λ_i of the Lagrange polynomial through them.
+/// With D_t = ∏_{m≠t}(λ_t − λ_m), sample t's weight is D_i / (D_t (λ_i − λ_t));
+/// θ_i's own is not needed, the weights summing to zero. Plain loops over
+/// the window: products over filtered ranges cost about 450 instructions a
+/// tangent, and the blended sawtooth's graded arcs have 50 000 such samples.
+/// Not inlined: inside [`JointPath::slope_on`] it made the equally spaced
+/// stencils, which most samples take, dearer.
+#[inline(never)]
+fn unequal_slope(
+    lambda: &[f64],
+    q: &[[f64; 3]],
+    i: usize,
+    window: std::ops::RangeInclusive<usize>,
+) -> [f64; 3] {
+    let (a, b) = (*window.start(), *window.end());
+    let (x, q, p) = (&lambda[a..=b], &q[a..=b], i - a);
+    let mut product = [1.0; 5];
+    if let Ok(x) = <&[f64; 5]>::try_from(x) {
+        // The usual window, its ten differences each used twice.
+        let (d01, d02, d03, d04) = (x[0] - x[1], x[0] - x[2], x[0] - x[3], x[0] - x[4]);
+        let (d12, d13, d14) = (x[1] - x[2], x[1] - x[3], x[1] - x[4]);
+        let (d23, d24, d34) = (x[2] - x[3], x[2] - x[4], x[3] - x[4]);
+        product = [
+            d01 * d02 * d03 * d04,
+            -d01 * d12 * d13 * d14,
+            d02 * d12 * d23 * d24,
+            -d03 * d13 * d23 * d34,
+            d04 * d14 * d24 * d34,
+        ];
+    } else {
+        for (t, pt) in product.iter_mut().enumerate().take(x.len()) {
+            for (m, xm) in x.iter().enumerate() {
+                if m != t {
+                    *pt *= x[t] - xm;
+                }
+            }
+        }
+    }
+    let mut slope = [0.0; 3];
+    for (t, (qt, xt)) in q.iter().zip(x).enumerate() {
+        if t != p {
+            let w = product[p] / (product[t] * (x[p] - xt));
+            for j in 0..3 {
+                slope[j] += w * (qt[j] - q[p][j]);
+            }
+        }
+    }
+    slope
 }
 
 /// Whether the intervals after samples `intervals` are all `h` long, to
@@ -468,7 +493,8 @@ fn solve_samples(
 ) -> Result<usize, Located> {
     let mut n = 0;
     let mut previous = *start;
-    path.for_each_point_in(robot.resolution, range, |lambda, point, segment| {
+    // JointPath::sample counted the samples (the rows' size) before.
+    path.for_each_counted_point_in(robot.resolution, range, |lambda, point, segment| {
         let located = |e| Located::at(e, segment, lambda);
         let q = solve(robot, &point, &previous).map_err(located)?;
         if n > 0 {

@@ -192,6 +192,59 @@ fn a_welding_seam_blended_at_1_mm_does_not_stop_at_its_joints() {
     assert!(blended < 0.5 * exact, "{blended} vs {exact}");
 }
 
+/// Rows of ten 10 mm strokes turning ±30° (60° corners), 1 mm apart and run
+/// back and forth: the pipeline bench's sawtooth, `rows` of its 500.
+fn sawtooth(rows: usize) -> Path {
+    let (mut y, mut z) = (350.0, -100.0);
+    let mut points = vec![planar_mm(y, z)];
+    for row in 0..rows {
+        let dir = if row % 2 == 0 { 1.0 } else { -1.0 };
+        for i in 0..10 {
+            let tilt = if i % 2 == 0 { 30f64 } else { -30.0 }.to_radians();
+            (y, z) = (y + dir * 10.0 * tilt.cos(), z + 10.0 * tilt.sin());
+            points.push(planar_mm(y, z));
+        }
+        z += 1.0;
+        points.push(planar_mm(y, z));
+    }
+    polyline(&points).unwrap()
+}
+
+#[test]
+fn blending_a_sawtooth_adds_few_samples_and_keeps_its_time() {
+    // What a blended compile costs is mostly its samples: issue 12 allows
+    // 20 % more than with exact stops. Tight blend arcs are sampled at the
+    // resolution, each end next to a line split once.
+    let path = sawtooth(20);
+    let step = fig3_robot().resolution;
+    let exact = path.sample_count(step).unwrap();
+    let blended = blend(&path, 0.5e-3)
+        .unwrap()
+        .path
+        .sample_count(step)
+        .unwrap();
+    let ratio = blended as f64 / exact as f64;
+    println!(
+        "sawtooth of 20 rows: {exact} samples exact, {blended} blended at 0.5 mm ({ratio:.3}×)"
+    );
+    assert!(ratio <= 1.25, "{ratio}");
+    // The motion loses little to the coarser arcs: within 0.5 % of the same
+    // blend planned at a tenth of the resolution.
+    let at = |resolution: f64| {
+        let robot = Robot {
+            resolution,
+            ..fig3_robot()
+        };
+        let mut c = MotionCompiler::new(robot, paper_card()).unwrap();
+        c.goto_point(&path.start()).unwrap();
+        let m = c.move_path_with(&path, Profile::TimeOptimal, Some(0.5e-3));
+        m.unwrap().duration_s
+    };
+    let (coarse, fine) = (at(step), at(0.1 * step));
+    println!("blended: {coarse:.3} s, at a tenth of the resolution {fine:.3} s");
+    assert!(coarse <= 1.005 * fine, "{coarse} vs {fine}");
+}
+
 /// A path speed of 0.01 m/s, and 10 m/s on the last 300 mm of the path
 /// (within 100 rad/s there, over the card's pulses per cycle).
 struct FastAtTheEnd(f64);

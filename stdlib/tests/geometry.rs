@@ -6,7 +6,8 @@ use std::f64::consts::{PI, TAU};
 
 use nalgebra::Vector3;
 use pmo_stdlib::geometry::{
-    ArcSpec, GeometryError, MAX_SAMPLES, Path, PathBuilder, Point, Segment, Turn,
+    ArcSpec, GeometryError, JUNCTION_SPLIT, MAX_SAMPLES, Path, PathBuilder, Point, Segment, Turn,
+    blend,
 };
 use proptest::prelude::*;
 
@@ -319,6 +320,15 @@ fn check_samples(path: &Path, step: f64) -> Result<(), TestCaseError> {
             i
         );
     }
+    let counted = path
+        .sample_count(step)
+        .map_err(|e| TestCaseError::fail(e.to_string()))?;
+    prop_assert!(
+        counted >= lambdas.len(),
+        "{} counted, {} made",
+        counted,
+        lambdas.len()
+    );
     let out = points(path, step).map_err(|e| TestCaseError::fail(e.to_string()))?;
     prop_assert_eq!(out.len(), lambdas.len());
     for (k, (l, q, seg)) in out.iter().enumerate() {
@@ -411,6 +421,60 @@ proptest! {
     }
 }
 
+/// The intervals of segment `i`'s samples at `step`, in order.
+fn intervals_on(path: &Path, step: f64, i: usize) -> Vec<f64> {
+    let (start, end) = (path.segment_start(i), path.segment_start(i + 1));
+    let lambdas = path.sample(step).unwrap();
+    let on: Vec<f64> = lambdas
+        .into_iter()
+        .filter(|&l| l >= start && l <= end)
+        .collect();
+    on.windows(2).map(|w| w[1] - w[0]).collect()
+}
+
+#[test]
+fn arc_ends_where_the_curvature_jumps_are_split() {
+    // A 90° corner blended within 1 mm: line, two arcs of one fillet, line.
+    let mut b = PathBuilder::new(p(300.0, 0.0));
+    b.line_to(p(400.0, 0.0)).unwrap();
+    b.line_to(p(400.0, 100.0)).unwrap();
+    let path = blend(&b.build().unwrap(), 1e-3).unwrap().path;
+    let kinds: Vec<bool> = path.segments().iter().map(Segment::is_arc).collect();
+    assert_eq!(kinds, [false, true, true, false]);
+    let step = 0.5e-3;
+    check_samples(&path, step).unwrap();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b;
+    // Each arc's interval at its line is split JUNCTION_SPLIT from the
+    // line; where the two arcs meet (one circle) nothing is split.
+    let first = intervals_on(&path, step, 1);
+    let h = first[2];
+    assert!(close(first[0], JUNCTION_SPLIT * h), "{first:?}");
+    assert!(close(first[1], (1.0 - JUNCTION_SPLIT) * h), "{first:?}");
+    assert!(first[2..].iter().all(|&d| close(d, h)), "{first:?}");
+    let second = intervals_on(&path, step, 2);
+    let n = second.len();
+    assert!(close(second[n - 1], JUNCTION_SPLIT * h), "{second:?}");
+    assert!(
+        close(second[n - 2], (1.0 - JUNCTION_SPLIT) * h),
+        "{second:?}"
+    );
+    assert!(second[..n - 2].iter().all(|&d| close(d, h)), "{second:?}");
+    // The lines keep their equal division.
+    for i in [0, 3] {
+        let line = intervals_on(&path, step, i);
+        assert!(line.iter().all(|&d| close(d, line[0])), "{line:?}");
+    }
+    // At a corner the motion stops: an arc leaving a line at an angle keeps
+    // its equal division.
+    let mut b = PathBuilder::new(p(300.0, 0.0));
+    b.line_to(p(400.0, 0.0)).unwrap();
+    b.arc_to(p(450.0, 50.0), radius(50.0, Turn::Cw)).unwrap();
+    let cornered = b.build().unwrap();
+    assert_eq!(cornered.corners().len(), 1);
+    let arc = intervals_on(&cornered, step, 1);
+    assert!(arc.iter().all(|&d| close(d, arc[0])), "{arc:?}");
+}
+
 #[test]
 fn sample_edge_cases() {
     let path = fig3();
@@ -425,9 +489,14 @@ fn sample_edge_cases() {
     // sample to move at between two corners).
     let l = line.length();
     assert_eq!(line.sample(1.0).unwrap(), vec![0.0, 0.5 * l, l]);
-    // 10⁵ points, the planner's size.
+    // 10⁵ points, the planner's size, and one more at each of the three arc
+    // ends where fig3's arcs meet its lines (JUNCTION_SPLIT).
     let out = points(&path, path.length() / 100_000.0).unwrap();
-    assert!(out.len() >= 100_001 && out.len() <= 100_005);
+    assert!(
+        out.len() >= 100_004 && out.len() <= 100_008,
+        "{}",
+        out.len()
+    );
     for step in [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         assert!(
             matches!(path.sample(step), Err(GeometryError::BadStep { .. })),

@@ -21,6 +21,10 @@ pub struct Path {
     /// λ at the start of each segment, and the total length last
     /// (`segments.len() + 1` entries, strictly increasing).
     starts: Vec<f64>,
+    /// For each segment, whether its start and its end are graded
+    /// ([`JUNCTION_SPLIT`]): arc ends where the curvature jumps.
+    #[serde(skip)]
+    graded: Vec<[bool; 2]>,
 }
 
 /// A tangent break between two consecutive segments, where the planner has
@@ -86,7 +90,7 @@ pub(super) fn check_segment(segment: usize, seg: &Segment) -> Result<(), Geometr
     Ok(())
 }
 
-/// The largest angle an arc turns between two samples, radians: on a tight
+/// The largest angle an arc turns between samples, radians: on a tight
 /// arc the resolution shrinks with the radius (0.25 mm on a 50 mm arc at
 /// 0.005 rad), since the joints' curvature — what the time-optimal planner's
 /// grid error grows with — follows the path's.
@@ -97,32 +101,95 @@ const MAX_SAMPLE_ANGLE: f64 = 0.005;
 /// few milliseconds of motion, and made compiling a blended 10⁵-point
 /// sawtooth 7.4× as costly as with exact stops. Arcs of 35 mm radius and
 /// more at the default 0.5 mm are not affected. 0.35, not coarser: the
-/// blended seam's 28 mm arcs then keep within 0.16 % of toppra on a fine
-/// grid (0.23 % at a half, over issue 12's 0.2 %).
+/// blended seam's 28 mm arcs keep within 0.10 % of toppra on a fine grid
+/// (with their ends split, [`JUNCTION_SPLIT`]); at 0.7 the 50 mm arcs of
+/// toppra_compare's `arcs` came to 0.047 %, next to issue 7's 0.05 %.
 const MIN_ARC_STEP: f64 = 0.35;
 
-/// The most an arc turns between samples however small it is: below a
-/// radius of a few millimetres the floor above would leave a tight blend
-/// (the 0.3 mm arcs where a raster steps to its next row) four samples for
-/// 120°, and the planner's grid error there broke the limits at the DDA
-/// instants (13 rounds of retiming on the blended sawtooth) or cost time.
-const COARSEST_ARC_ANGLE: f64 = 0.1;
+/// Radius, in resolutions, below which an arc is a tight corner blend and
+/// the floor above grows as the radius shrinks, inversely, up to the
+/// resolution itself (which it reaches for the 3.2 mm blends of 60° corners
+/// at 0.5 mm tolerance). On such an arc the planner's loss is largest where
+/// it meets its lines, which the split ends take ([`JUNCTION_SPLIT`]): the
+/// blended 10⁵-point sawtooth with four intervals a half arc and split ends
+/// plans 1107.7 s in 124 000 samples, against 1104.1 s in 175 000 with ten
+/// (and 1095.2 s at a tenth of the resolution). Its compile cost against
+/// exact stops is issue 12's bar (20 % more at most).
+const TIGHT_RADIUS: f64 = 20.0;
 
-/// Number of equal intervals for a segment at resolution `step`, as f64 so
-/// that absurd counts are caught before any conversion. At least two: a
-/// segment shorter than the step between two corners, where the motion is
-/// at rest at both ends, needs an inner sample to move at (a 0.2 mm step
-/// between the legs of a zigzag was refused, "no joint velocity is allowed
-/// there").
+/// The most an arc turns between samples however small it is: below a
+/// radius of a few millimetres the floors above would leave a tight blend
+/// (the 0.3 mm arcs where a raster steps to its next row) a few samples for
+/// 120°, and the planner's grid error there broke the limits at the DDA
+/// instants (13 rounds of retiming on the blended sawtooth at half of this
+/// before the ends were split). With split ends 0.2 to 0.5 need none; 0.3
+/// saves 2 % of the sawtooth's samples for 0.2 % of its time.
+const COARSEST_ARC_ANGLE: f64 = 0.2;
+
+/// Where an arc meets a segment of another curvature without a corner (a
+/// blend arc and its line), the joints' θ'' jumps, and so does the
+/// time-optimal u: from the line's full acceleration to what the arc's
+/// constraint allows. A time law constant in u over each interval has to
+/// keep both intervals' u feasible at the node between them, so it falls
+/// short of the bound by about the change of u over an interval, and the
+/// change is fastest at the arc's ends (on the blended sawtooth u goes from
+/// −0.53 to −0.13 over its first three intervals). One more sample in the
+/// arc's end interval, this fraction of it from the junction, took the
+/// blended seam from 0.16 % over toppra to 0.10 % (a half: 0.11 %; two
+/// halvings, h/4, h/4, h/2: 0.09 % for a sample more at each of its 76
+/// ends, and 8 % more samples on the blended sawtooth). Grading the line's
+/// side of the junction too changed nothing measurable.
+pub const JUNCTION_SPLIT: f64 = 0.25;
+
+/// Number of equal intervals for a segment at resolution `step`, before a
+/// junction's split interval ([`JUNCTION_SPLIT`]), as f64 so that absurd
+/// counts are caught before any conversion. At least two: a segment shorter
+/// than the step between two corners, where the motion is at rest at both
+/// ends, needs an inner sample to move at (a 0.2 mm step between the legs of
+/// a zigzag was refused, "no joint velocity is allowed there").
 fn segment_intervals(seg: &Segment, step: f64) -> f64 {
     let step = match seg {
         Segment::Arc { radius, .. } => {
-            let floor = (step * MIN_ARC_STEP).min(radius * COARSEST_ARC_ANGLE);
-            step.min(radius * MAX_SAMPLE_ANGLE).max(floor)
+            let tight = (TIGHT_RADIUS * step / radius).max(1.0);
+            let floor = (step * MIN_ARC_STEP * tight).min(radius * COARSEST_ARC_ANGLE);
+            step.min(radius * MAX_SAMPLE_ANGLE).max(floor).min(step)
         }
         Segment::Line { .. } => step,
     };
     intervals(seg.length(), step).max(2.0)
+}
+
+/// The positions s along a segment of `k` intervals of `h` (length `len`)
+/// at which it is sampled inside, in order: the equal division, and a split
+/// of the first and of the last interval towards a graded end (`graded`:
+/// start, end; [`JUNCTION_SPLIT`]).
+fn inner_positions(k: usize, h: f64, len: f64, graded: [bool; 2]) -> impl Iterator<Item = f64> {
+    let split = h * JUNCTION_SPLIT;
+    let start = graded[0].then_some(split);
+    let end = graded[1].then_some(len - split);
+    start
+        .into_iter()
+        .chain((1..k).map(move |j| j as f64 * h))
+        .chain(end)
+}
+
+/// Whether the junction of `a`, ending at `end` with tangent `ta`, with the
+/// next segment `b` is one whose arcs get graded ends ([`JUNCTION_SPLIT`]):
+/// no corner (at a corner the motion is at rest) and a jump in the
+/// curvature vector, more than a hundredth of the larger curvature (the two
+/// arcs of a fillet between lines, one circle, do not jump; the fillet arcs
+/// of a polygonised circle barely).
+fn curvature_jumps(a: &Segment, (end, ta): (Point, Vector3<f64>), b: &Segment) -> bool {
+    // cos of the turn against cos CORNER_ANGLE (1 − 5·10⁻⁷, well inside
+    // f64), without the corners' atan2.
+    if ta.dot(&b.start_tangent()) < CORNER_ANGLE.cos() {
+        return false;
+    }
+    let bend = |seg: &Segment| match seg {
+        Segment::Line { .. } => Vector3::zeros(),
+        Segment::Arc { center, radius, .. } => (center - end) / (radius * radius),
+    };
+    (bend(a) - bend(b)).norm() > 0.01 * a.curvature().max(b.curvature())
 }
 
 /// Number of equal intervals of at most `step` for a segment of length
@@ -146,18 +213,26 @@ impl Path {
             return Err(GeometryError::EmptyPath);
         }
         let mut starts = Vec::with_capacity(segments.len() + 1);
+        let mut graded = vec![[false; 2]; segments.len()];
         let mut lambda = 0.0;
+        let mut previous_end: Option<(Point, Vector3<f64>)> = None;
         for (i, seg) in segments.iter().enumerate() {
             check_segment(i, seg)?;
-            if i > 0 {
-                let distance = (seg.start() - segments[i - 1].end()).norm();
+            if let Some(end) = previous_end {
+                let distance = (seg.start() - end.0).norm();
                 if distance > TOLERANCE {
                     return Err(GeometryError::Gap {
                         segment: i,
                         distance,
                     });
                 }
+                let before = &segments[i - 1];
+                if curvature_jumps(before, end, seg) {
+                    graded[i - 1][1] = before.is_arc();
+                    graded[i][0] = seg.is_arc();
+                }
             }
+            previous_end = Some(seg.end_frame());
             starts.push(lambda);
             let next = lambda + seg.length();
             // Within the coordinate range this holds unless a path has
@@ -168,7 +243,11 @@ impl Path {
             lambda = next;
         }
         starts.push(lambda);
-        Ok(Path { segments, starts })
+        Ok(Path {
+            segments,
+            starts,
+            graded,
+        })
     }
 
     pub fn segments(&self) -> &[Segment] {
@@ -228,7 +307,12 @@ impl Path {
             .enumerate()
             .filter_map(|(i, pair)| {
                 let a = pair[0].tangent_at(pair[0].length());
-                let b = pair[1].tangent_at(0.0);
+                let b = pair[1].start_tangent();
+                // Most junctions turn by far less (cos of half the corner
+                // angle): no atan2 for them.
+                if a.dot(&b) > (0.5 * CORNER_ANGLE).cos() {
+                    return None;
+                }
                 let angle = a.cross(&b).norm().atan2(a.dot(&b));
                 (angle > CORNER_ANGLE).then_some(Corner {
                     segment: i + 1,
@@ -247,7 +331,11 @@ impl Path {
         let count = self
             .segments
             .iter()
-            .map(|seg| segment_intervals(seg, step))
+            .zip(&self.graded)
+            .map(|(seg, graded)| {
+                let splits = graded.iter().filter(|&&g| g).count();
+                segment_intervals(seg, step) + splits as f64
+            })
             .sum::<f64>()
             + 1.0;
         if count > MAX_SAMPLES as f64 {
@@ -276,8 +364,7 @@ impl Path {
                 return;
             }
             let mut last = base;
-            for j in 1..k {
-                let s = j as f64 * h;
+            for s in inner_positions(k, h, len, self.graded[i]) {
                 let lambda = base + s;
                 if lambda > last && lambda < next {
                     if emit(lambda, i, s).is_break() {
@@ -299,8 +386,8 @@ impl Path {
 
     /// λ values for sampling at `step`: every segment boundary exactly (the
     /// first 0, the last the length), uniform within each segment with
-    /// spacing at most `step` (up to the rounding of λ itself), strictly
-    /// increasing.
+    /// spacing at most `step` (up to the rounding of λ itself) but for the
+    /// graded ends of arcs ([`JUNCTION_SPLIT`]), strictly increasing.
     pub fn sample(&self, step: f64) -> Result<Vec<f64>, GeometryError> {
         let count = self.plan(step)?;
         let mut out = Vec::with_capacity(count);
@@ -331,9 +418,21 @@ impl Path {
         &self,
         step: f64,
         range: std::ops::Range<usize>,
-        mut visit: impl FnMut(f64, Point, usize) -> Result<(), E>,
+        visit: impl FnMut(f64, Point, usize) -> Result<(), E>,
     ) -> Result<(), E> {
         self.plan(step)?;
+        self.for_each_counted_point_in(step, range, visit)
+    }
+
+    /// [`Self::for_each_point_in`] where [`Self::sample_count`] already
+    /// passed at `step`: the inverse kinematics' two halves, which would
+    /// each count the path's samples again (a move counted them four times).
+    pub(crate) fn for_each_counted_point_in<E>(
+        &self,
+        step: f64,
+        range: std::ops::Range<usize>,
+        mut visit: impl FnMut(f64, Point, usize) -> Result<(), E>,
+    ) -> Result<(), E> {
         let segments = &self.segments;
         let mut result = Ok(());
         let mut index = 0;

@@ -111,6 +111,34 @@ impl Segment {
         }
     }
 
+    /// The unit tangent at the start: [`Self::tangent_at`] at 0, without
+    /// the trigonometry.
+    pub fn start_tangent(&self) -> Vector3<f64> {
+        match self {
+            Segment::Line { start, end } => (end - start).normalize(),
+            Segment::Arc { v, sweep, .. } => v * sweep.signum(),
+        }
+    }
+
+    /// The end point and the unit tangent there, from one sine and cosine
+    /// (to rounding, [`Self::end`] and [`Self::tangent_at`] the length).
+    pub fn end_frame(&self) -> (Point, Vector3<f64>) {
+        match self {
+            Segment::Line { start, end } => (*end, (end - start).normalize()),
+            Segment::Arc {
+                center,
+                radius,
+                u,
+                v,
+                sweep,
+            } => {
+                let (sin, cos) = sweep.sin_cos();
+                let end = center + (u * cos + v * sin) * *radius;
+                (end, (v * cos - u * sin) * sweep.signum())
+            }
+        }
+    }
+
     /// The piece from arc length `s0` to `s1` (0 ≤ s0 < s1 ≤ length), as
     /// exact as the segment: an arc keeps its centre and radius.
     pub fn part(&self, s0: f64, s1: f64) -> Segment {
