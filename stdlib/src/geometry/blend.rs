@@ -28,7 +28,8 @@ use std::f64::consts::PI;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use super::{GeometryError, Path, Point, Segment, TOLERANCE};
+use super::{Corner, GeometryError, Path, Point, Segment, TOLERANCE};
+use crate::halves;
 
 /// A turn by more than this (π − 1 mrad) is a reversal: the path goes back
 /// the way it came, and no blend within a tolerance passes it at speed.
@@ -46,6 +47,9 @@ pub const MIN_RADIUS: f64 = 0.1;
 /// path is measured. The distance is largest at the arcs' meeting point,
 /// which is always a sample.
 const SAMPLES_PER_ARC: usize = 16;
+
+/// Corners from which their blends are fitted on two cores.
+const PARALLEL_CORNERS: usize = 1000;
 
 /// Points of the programmed path kept in the report, for plots.
 const PLOT_POINTS: usize = 2000;
@@ -105,26 +109,48 @@ pub fn blend(path: &Path, tolerance: f64) -> Result<Blended, GeometryError> {
     let segs = path.segments();
     let n = segs.len();
     let lens: Vec<f64> = segs.iter().map(Segment::length).collect();
+    let corners = path.corners();
+    // Each corner's blend is fitted on its own, so a long path's two halves
+    // go to both cores, with the report's programmed path beside them: the
+    // blending of the 10⁵-point sawtooth ran before anything else could.
+    let long = corners.len() >= PARALLEL_CORNERS;
+    let (mid, lens_ref) = (corners.len() / 2, &lens);
+    let fit_all = |range: &[Corner]| -> Vec<Option<Fitted>> {
+        range
+            .iter()
+            .map(|corner| {
+                let k = corner.segment;
+                if corner.angle > REVERSAL_ANGLE {
+                    return None;
+                }
+                let half = 0.5 * lens_ref[k - 1].min(lens_ref[k]);
+                // Between lines, the cut at which the fillet passes the
+                // corner point at the tolerance (and the lines within it).
+                let for_lines = within(tolerance) * (1.0 - 1e-9) / (0.25 * corner.angle).tan();
+                fit(&segs[k - 1], &segs[k], half.min(for_lines), tolerance)
+            })
+            .collect()
+    };
+    let (mut fits, (second, programmed)) = halves::both_if(
+        long,
+        || fit_all(&corners[..mid]),
+        || (fit_all(&corners[mid..]), programmed_points(path, &corners)),
+    );
+    fits.extend(second);
     // cut[k] = (d at the start of segment k, d at its end).
     let mut cut = vec![(0.0, 0.0); n];
     let mut stopped = Vec::new();
     let mut blended = Vec::new();
-    for corner in path.corners() {
+    for (corner, fitted) in corners.iter().zip(fits) {
         let k = corner.segment;
-        let (a, b) = (&segs[k - 1], &segs[k]);
-        if corner.angle > REVERSAL_ANGLE {
-            stopped.push(stop(corner.lambda, corner.angle, StopReason::Reversal));
-            continue;
-        }
-        let half = 0.5 * lens[k - 1].min(lens[k]);
-        // Between lines, the cut at which the fillet passes the corner point
-        // at the tolerance (and the lines within it).
-        let for_lines = within(tolerance) * (1.0 - 1e-9) / (0.25 * corner.angle).tan();
-        match fit(a, b, half.min(for_lines), tolerance) {
+        match fitted {
             Some(fitted) => {
                 cut[k - 1].1 = fitted.d;
                 cut[k].0 = fitted.d;
                 blended.push((k, fitted));
+            }
+            None if corner.angle > REVERSAL_ANGLE => {
+                stopped.push(stop(corner.lambda, corner.angle, StopReason::Reversal))
             }
             None => stopped.push(stop(corner.lambda, corner.angle, StopReason::TooSharp)),
         }
@@ -173,7 +199,7 @@ pub fn blend(path: &Path, tolerance: f64) -> Result<Blended, GeometryError> {
         blended: blends,
         stopped,
         max_deviation,
-        programmed: programmed_points(path),
+        programmed,
     };
     Ok(Blended {
         path: Path::from_segments(out)?,
@@ -335,9 +361,8 @@ fn deviation(arcs: &[Segment; 2], a: &Segment, b: &Segment) -> f64 {
 
 /// The programmed path at evenly spaced λ, with its corners when they fit
 /// in [`PLOT_POINTS`] (a polyline of more corners is drawn through samples).
-fn programmed_points(path: &Path) -> Vec<[f64; 3]> {
+fn programmed_points(path: &Path, corners: &[Corner]) -> Vec<[f64; 3]> {
     let len = path.length();
-    let corners = path.corners();
     let with_corners = corners.len() <= PLOT_POINTS / 2;
     let count = if with_corners {
         PLOT_POINTS - corners.len()
