@@ -318,24 +318,23 @@ fn arc_from(p: Point, t: Vector3<f64>, q: Point) -> Option<Segment> {
 
 /// The same arc run from its end to its start.
 fn reverse(arc: &Segment) -> Segment {
-    match arc {
-        Segment::Arc {
-            center,
-            radius,
-            u,
-            v,
-            sweep,
-        } => {
-            let (sin, cos) = sweep.sin_cos();
+    match (arc, arc.end_basis()) {
+        (
             Segment::Arc {
-                center: *center,
-                radius: *radius,
-                u: u * cos + v * sin,
-                v: -(v * cos - u * sin),
-                sweep: *sweep,
-            }
-        }
-        line => line.clone(),
+                center,
+                radius,
+                sweep,
+                ..
+            },
+            Some((out, along)),
+        ) => Segment::Arc {
+            center: *center,
+            radius: *radius,
+            u: out,
+            v: -along,
+            sweep: *sweep,
+        },
+        (line, _) => line.clone(),
     }
 }
 

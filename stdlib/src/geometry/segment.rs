@@ -128,13 +128,24 @@ impl Segment {
             Segment::Arc {
                 center,
                 radius,
-                u,
-                v,
                 sweep,
+                ..
             } => {
+                let (out, along) = self.end_basis().expect("an arc");
+                (center + out * *radius, along * sweep.signum())
+            }
+        }
+    }
+
+    /// For an arc, its basis turned through the sweep: the unit vector from
+    /// the centre to the end, and the one a quarter turn further (u and v
+    /// of the same circle started at the end). `None` for a line.
+    pub fn end_basis(&self) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        match self {
+            Segment::Line { .. } => None,
+            Segment::Arc { u, v, sweep, .. } => {
                 let (sin, cos) = sweep.sin_cos();
-                let end = center + (u * cos + v * sin) * *radius;
-                (end, (v * cos - u * sin) * sweep.signum())
+                Some((u * cos + v * sin, v * cos - u * sin))
             }
         }
     }
