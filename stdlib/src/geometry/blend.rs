@@ -114,7 +114,7 @@ pub fn blend(path: &Path, tolerance: f64) -> Result<Blended, GeometryError> {
     // go to both cores, with the report's programmed path beside them: the
     // blending of the 10⁵-point sawtooth ran before anything else could.
     let long = corners.len() >= PARALLEL_CORNERS;
-    let (mid, lens_ref) = (corners.len() / 2, &lens);
+    let mid = corners.len() / 2;
     let fit_all = |range: &[Corner]| -> Vec<Option<Fitted>> {
         range
             .iter()
@@ -123,7 +123,7 @@ pub fn blend(path: &Path, tolerance: f64) -> Result<Blended, GeometryError> {
                 if corner.angle > REVERSAL_ANGLE {
                     return None;
                 }
-                let half = 0.5 * lens_ref[k - 1].min(lens_ref[k]);
+                let half = 0.5 * lens[k - 1].min(lens[k]);
                 // Between lines, the cut at which the fillet passes the
                 // corner point at the tolerance (and the lines within it).
                 let for_lines = within(tolerance) * (1.0 - 1e-9) / (0.25 * corner.angle).tan();

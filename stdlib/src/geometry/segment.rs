@@ -123,17 +123,17 @@ impl Segment {
     /// The end point and the unit tangent there, from one sine and cosine
     /// (to rounding, [`Self::end`] and [`Self::tangent_at`] the length).
     pub fn end_frame(&self) -> (Point, Vector3<f64>) {
-        match self {
-            Segment::Line { start, end } => (*end, (end - start).normalize()),
-            Segment::Arc {
-                center,
-                radius,
-                sweep,
-                ..
-            } => {
-                let (out, along) = self.end_basis().expect("an arc");
-                (center + out * *radius, along * sweep.signum())
-            }
+        match (self, self.end_basis()) {
+            (
+                Segment::Arc {
+                    center,
+                    radius,
+                    sweep,
+                    ..
+                },
+                Some((out, along)),
+            ) => (center + out * *radius, along * sweep.signum()),
+            _ => (self.end(), self.start_tangent()),
         }
     }
 
